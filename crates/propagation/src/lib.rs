@@ -9,6 +9,8 @@ pub mod chain;
 pub mod geo;
 pub mod ground;
 pub mod ground_cache;
+mod ground_memo;
+pub mod ground_table;
 pub mod lateral;
 pub mod modules;
 pub mod pro;

@@ -12,6 +12,8 @@
 //! disagree); a mean-square pressure is not negative.
 
 use anopp_core::bands::Band;
+use anopp_core::constants::P_REF;
+use anopp_core::grid::node_index;
 use anopp_core::schema;
 use anopp_core::table::Table;
 use anopp_core::{Error, Result};
@@ -129,11 +131,201 @@ pub fn row_bands(t: &Table, band: &[f64]) -> Result<(Vec<i32>, Vec<Band>)> {
     Ok((band_n, bands))
 }
 
+/// A source noise table ⟨p²⟩(t, band, θ, φ) in Pa², on a full grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SourceTable {
+    pub times: Vec<f64>,
+    pub bands: Vec<Band>,
+    pub thetas: Vec<f64>,
+    pub phis: Vec<f64>,
+    /// Index ((t·nθ + θ)·nφ + φ)·n_band + band.
+    pub msp: Vec<f64>,
+    /// The reference radius r_s the table's levels are given at, from its
+    /// constant `source_radius_m` column (None when it has none).
+    pub radius_m: Option<f64>,
+    /// Where the table came from, for messages.
+    pub origin: String,
+}
+
+pub(crate) fn unique_sorted(v: &[f64]) -> Vec<f64> {
+    // The distinct values kept sorted as they come (a long table has few:
+    // its axes), then equal ones merged as a sort and dedup would.
+    let mut u: Vec<f64> = Vec::new();
+    let mut last = None;
+    for &x in v {
+        if last == Some(x.to_bits()) {
+            continue;
+        }
+        last = Some(x.to_bits());
+        if let Err(i) = u.binary_search_by(|a| a.total_cmp(&x)) {
+            if u.len() == 1024 {
+                // Many distinct values: sorting them all is cheaper.
+                let mut all = v.to_vec();
+                all.sort_by(f64::total_cmp);
+                all.dedup();
+                return all;
+            }
+            u.insert(i, x);
+        }
+    }
+    u.dedup();
+    u
+}
+
+impl SourceTable {
+    pub fn from_table(t: &Table) -> Result<SourceTable> {
+        if t.rows() == 0 {
+            return Err(Error::input(format!(
+                "{}: the source noise table has no rows",
+                t.origin
+            )));
+        }
+        let rows = SourceRows::read(t)?;
+        let time = rows.require_time()?;
+        let theta = rows.theta_deg;
+        let zeros;
+        let phi: &[f64] = match rows.phi_deg {
+            Some(p) => p,
+            None => {
+                zeros = vec![0.0; t.rows()];
+                &zeros
+            }
+        };
+        let msp: Vec<f64> = if rows.in_db() {
+            rows.level
+                .iter()
+                .map(|l| P_REF * P_REF * 10f64.powf(l / 10.0))
+                .collect()
+        } else {
+            rows.level.to_vec()
+        };
+        let times = unique_sorted(time);
+        let thetas = unique_sorted(theta);
+        let phis = unique_sorted(phi);
+        let SourceRows { band_n, bands, .. } = rows;
+        if bands.windows(2).any(|w| w[1].n != w[0].n + 1) {
+            return Err(Error::input(format!(
+                "{}: the bands must be contiguous 1/3-octave bands (for the subband slopes)",
+                t.origin
+            )));
+        }
+        let (nt, nth, nph, nb) = (times.len(), thetas.len(), phis.len(), bands.len());
+        let n = nt * nth * nph * nb;
+        if t.rows() != n {
+            return Err(Error::input(format!(
+                "{}: {} rows, but {nt} times × {nb} bands × {nth} θ × {nph} φ need {n}",
+                t.origin,
+                t.rows()
+            )));
+        }
+        let mut values = vec![f64::NAN; n];
+        let b0 = bands[0].n;
+        // A row's node on each axis; the previous row's when its value is
+        // the same (long tables repeat values in runs).
+        let node = |axis: &[f64], x: f64, last: &mut (u64, usize)| {
+            if x.to_bits() != last.0 {
+                *last = (x.to_bits(), node_index(axis, x));
+            }
+            last.1
+        };
+        let (mut lt, mut lth, mut lph) = ((u64::MAX, 0), (u64::MAX, 0), (u64::MAX, 0));
+        for r in 0..t.rows() {
+            let it = node(&times, time[r], &mut lt);
+            let ith = node(&thetas, theta[r], &mut lth);
+            let iph = node(&phis, phi[r], &mut lph);
+            let ib = (band_n[r] - b0) as usize;
+            let k = ((it * nth + ith) * nph + iph) * nb + ib;
+            if !values[k].is_nan() {
+                return Err(Error::input(format!(
+                    "{}: {} repeats a grid point",
+                    t.origin,
+                    t.row_label(r)
+                )));
+            }
+            values[k] = msp[r];
+        }
+        let radius_m = if t.has(schema::SOURCE_RADIUS_M) {
+            let r = t.real(schema::SOURCE_RADIUS_M)?;
+            if let Some(i) = r.iter().position(|x| *x != r[0] || !(*x > 0.0)) {
+                return Err(Error::input(format!(
+                    "{}: {}: source_radius_m must be one positive value for the whole table, found {} after {}",
+                    t.origin,
+                    t.row_label(i),
+                    r[i],
+                    r[0]
+                )));
+            }
+            Some(r[0])
+        } else {
+            None
+        };
+        Ok(SourceTable {
+            times,
+            bands,
+            thetas,
+            phis,
+            msp: values,
+            radius_m,
+            origin: t.origin.clone(),
+        })
+    }
+
+    /// Mean-square pressure per band at (t, θ, φ), multilinear in p² or dB.
+    pub fn at(&self, t: f64, theta: f64, phi: f64, in_db: bool, out: &mut [f64]) {
+        use anopp_core::grid::{bracket, for_each_corner};
+        let nb = self.bands.len();
+        let (nth, nph) = (self.thetas.len(), self.phis.len());
+        let ax = [
+            bracket(&self.times, t),
+            bracket(&self.thetas, theta),
+            bracket(&self.phis, phi),
+        ];
+        let lens = [self.times.len(), nth, nph];
+        out.iter_mut().for_each(|x| *x = 0.0);
+        let mut wsum = 0.0;
+        for_each_corner(&lens, &ax, |cell, w| {
+            wsum += w;
+            let base = cell * nb;
+            for (o, v) in out.iter_mut().zip(&self.msp[base..base + nb]) {
+                *o += w * if in_db {
+                    10.0 * (v.max(1e-300)).log10()
+                } else {
+                    *v
+                };
+            }
+        });
+        if in_db {
+            out.iter_mut()
+                .for_each(|x| *x = 10f64.powf(*x / wsum / 10.0));
+        } else if wsum != 1.0 && wsum > 0.0 {
+            out.iter_mut().for_each(|x| *x /= wsum);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use anopp_core::table::Column;
     use anopp_core::units::Dim;
+
+    #[test]
+    fn unique_sorted_is_sort_and_dedup() {
+        let reference = |v: &[f64]| {
+            let mut u = v.to_vec();
+            u.sort_by(f64::total_cmp);
+            u.dedup();
+            u
+        };
+        let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let periodic: Vec<f64> = (0..2000).map(|i| ((i * 7) % 17) as f64 * 10.0).collect();
+        let runs: Vec<f64> = (0..2000).map(|i| (i / 24) as f64 * 0.5).collect();
+        let zeros = vec![0.0, -0.0, 1.0, 0.0, -0.0, -1.0];
+        let many: Vec<f64> = (0..3000).map(|i| ((i * 7919) % 3001) as f64).collect();
+        for v in [periodic, runs, zeros, many, vec![], vec![5.0]] {
+            assert_eq!(bits(unique_sorted(&v)), bits(reference(&v)));
+        }
+    }
 
     fn table(level: Vec<Column>) -> Table {
         let mut t = Table::new("noise")
