@@ -17,6 +17,7 @@ pub mod grid;
 pub mod limits;
 pub mod load;
 pub mod module;
+pub mod params;
 pub mod schema;
 pub mod table;
 pub mod units;
