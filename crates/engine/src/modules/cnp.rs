@@ -19,7 +19,8 @@ use anopp_core::module::{Context, Module, ParamSpec, Params, TableSlot};
 use anopp_core::{Dim, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, SourceVariables, REFERENCE_AREA, SOURCE_VARIABLES,
+    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, REFERENCE_AREA,
+    SOURCE_VARIABLES,
 };
 use crate::cnp::{core_parameters, CoreState};
 

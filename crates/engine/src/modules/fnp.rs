@@ -24,7 +24,8 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, SourceVariables, REFERENCE_AREA, SOURCE_VARIABLES,
+    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, REFERENCE_AREA,
+    SOURCE_VARIABLES,
 };
 use crate::fnp::{fan_parameters, FanState};
 use crate::referred::referred;

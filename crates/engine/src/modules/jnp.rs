@@ -34,7 +34,7 @@ use anopp_core::{Dim, Result, Table};
 
 use super::tnp::{method, METHODS};
 use super::{
-    at_row, Columns, EngineState, Quantity, SourceVariables, HUMIDITY, REFERENCE_AREA,
+    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, HUMIDITY, REFERENCE_AREA,
     SOURCE_VARIABLES,
 };
 use crate::jnp::{

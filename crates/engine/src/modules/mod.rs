@@ -18,6 +18,9 @@
 //! these equal the `density_kg_m3` and `sound_speed_m_s` columns when the
 //! table is consistent (always so when `temperature_k`/`pressure_pa` are
 //! absent). The ambient columns written out echo the input columns.
+//! The table is read by `anopp_core`'s [`SourceVariables`], the one reader
+//! the source-noise modules use too; [`Referred`] adds the references of
+//! the referred engine variables.
 //!
 //! # Engine-state tables
 //!
@@ -54,7 +57,8 @@ pub mod tnp;
 
 use anopp_core::module::{ParamDefault, ParamKind, ParamSpec, Severity, TableSlot};
 use anopp_core::schema;
-use anopp_core::{Column, Dim, Error, Grid, Result, Table};
+use anopp_core::source_variables::AmbientColumns;
+use anopp_core::{Column, Dim, Error, Grid, Result, SourceVariables, Table};
 
 use crate::error::ThermoError;
 use crate::thermo::R_AIR;
@@ -84,131 +88,54 @@ pub(crate) const SOURCE_VARIABLES: TableSlot = TableSlot::required(
     "engine variable table: time_s, mach, power_setting, density_kg_m3, sound_speed_m_s [, temperature_k, pressure_pa, humidity_pct_mole]",
 );
 
-/// The source-variables table read into columns (SI).
-pub(crate) struct SourceVariables<'a> {
-    pub table: &'a Table,
-    pub time: Vec<f64>,
-    pub mach: Vec<f64>,
-    pub power: Option<Vec<f64>>,
-    pub density: Vec<f64>,
-    pub sound_speed: Vec<f64>,
-    /// T_inf, K.
-    pub temperature: Vec<f64>,
-    /// p_inf, Pa.
-    pub pressure: Vec<f64>,
-    /// h_a, percent mole fraction.
-    pub humidity: Vec<f64>,
+/// The references of the referred engine variables at each source time
+/// (T∞ and p∞ of the source variables, `anopp_core`'s one reader).
+pub(crate) trait Referred {
+    fn mass_flow_ref(&self, i: usize, area: f64) -> f64;
+    fn speed_ref(&self, i: usize, diameter: f64) -> f64;
+    fn c_ref(&self, i: usize) -> f64;
+    fn rho_ref(&self, i: usize) -> f64;
+    fn ambient_columns(&self, out: &mut Table);
 }
 
-impl<'a> SourceVariables<'a> {
-    pub fn read(table: &'a Table, humidity_default: f64) -> Result<Self> {
-        let col = |name: &str, positive: bool| -> Result<Vec<f64>> {
-            Ok(table.finite_real(name, positive)?.to_vec())
-        };
-        if table.rows() == 0 {
-            return Err(Error::input(format!(
-                "{}: the source-variables table has no rows",
-                table.origin
-            )));
-        }
-        let time = col(schema::TIME_S, false)?;
-        let mach = col(schema::MACH, false)?;
-        if let Some(i) = mach.iter().position(|m| *m < 0.0) {
-            return Err(Error::input(format!(
-                "{}: {}: `mach` = {}: must be >= 0",
-                table.origin,
-                table.row_label(i),
-                mach[i]
-            )));
-        }
-        let power = if table.has(schema::POWER_SETTING) {
-            Some(col(schema::POWER_SETTING, false)?)
-        } else {
-            None
-        };
-        let density = col(schema::DENSITY_KG_M3, true)?;
-        let sound_speed = col(schema::SOUND_SPEED_M_S, true)?;
-        let temperature = if table.has(schema::TEMPERATURE_K) {
-            col(schema::TEMPERATURE_K, true)?
-        } else {
-            sound_speed
-                .iter()
-                .map(|c| c * c / (GAMMA_INF * R_AIR))
-                .collect()
-        };
-        let pressure = if table.has(schema::PRESSURE_PA) {
-            col(schema::PRESSURE_PA, true)?
-        } else {
-            density
-                .iter()
-                .zip(&temperature)
-                .map(|(r, t)| r * R_AIR * t)
-                .collect()
-        };
-        let humidity = if table.has(schema::HUMIDITY_PCT_MOLE) {
-            col(schema::HUMIDITY_PCT_MOLE, false)?
-        } else {
-            vec![humidity_default; time.len()]
-        };
-        Ok(SourceVariables {
-            table,
-            time,
-            mach,
-            power,
-            density,
-            sound_speed,
-            temperature,
-            pressure,
-            humidity,
-        })
-    }
-
-    pub fn len(&self) -> usize {
-        self.time.len()
-    }
-
-    /// "table `x` line N (t = T s)" for messages.
-    pub fn at(&self, i: usize) -> String {
-        format!(
-            "{} {} (t = {} s)",
-            self.table.origin,
-            self.table.row_label(i),
-            self.time[i]
-        )
-    }
-
+impl Referred for SourceVariables {
     /// A_e p_inf/√(R T_inf): the reference of the dimensionless mass flow
     /// of the engine-state tables.
-    pub fn mass_flow_ref(&self, i: usize, area: f64) -> f64 {
+    fn mass_flow_ref(&self, i: usize, area: f64) -> f64 {
         area * self.pressure[i] / (R_AIR * self.temperature[i]).sqrt()
     }
 
     /// √(R T_inf)/D: reference of the dimensionless rotational speed.
-    pub fn speed_ref(&self, i: usize, diameter: f64) -> f64 {
+    fn speed_ref(&self, i: usize, diameter: f64) -> f64 {
         (R_AIR * self.temperature[i]).sqrt() / diameter
     }
 
     /// Reference speed of sound √(1.4 R T_inf).
-    pub fn c_ref(&self, i: usize) -> f64 {
+    fn c_ref(&self, i: usize) -> f64 {
         (GAMMA_INF * R_AIR * self.temperature[i]).sqrt()
     }
 
     /// Reference density p_inf/(R T_inf).
-    pub fn rho_ref(&self, i: usize) -> f64 {
+    fn rho_ref(&self, i: usize) -> f64 {
         self.pressure[i] / (R_AIR * self.temperature[i])
     }
 
     /// The manual's "Ambient Conditions": aircraft_mach,
     /// ambient_sound_speed_m_s, ambient_density_kg_m3.
-    pub fn ambient_columns(&self, out: &mut Table) {
-        out.push(Column::real("aircraft_mach", Dim::None, self.mach.clone()));
-        out.push(Column::real(
-            "ambient_sound_speed",
+    fn ambient_columns(&self, out: &mut Table) {
+        let names = AmbientColumns::ENGINE_OUTPUT;
+        out.push(schema::real_column(
+            names.mach,
+            Dim::None,
+            self.mach.clone(),
+        ));
+        out.push(schema::real_column(
+            names.sound_speed,
             Dim::Velocity,
             self.sound_speed.clone(),
         ));
-        out.push(Column::real(
-            "ambient_density",
+        out.push(schema::real_column(
+            names.density,
             Dim::Density,
             self.density.clone(),
         ));
@@ -289,7 +216,7 @@ impl<'a> EngineState<'a> {
                 Some(p) => Ok(p[i]),
                 None => Err(Error::input(format!(
                     "{}: no column `power_setting`, which the engine-state table {} is keyed by",
-                    sv.table.origin, self.table.origin
+                    sv.origin, self.table.origin
                 ))),
             }
         };

@@ -32,7 +32,7 @@ use anopp_core::module::{
 use anopp_core::{Column, Dim, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, SourceVariables, HUMIDITY, REFERENCE_AREA,
+    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, HUMIDITY, REFERENCE_AREA,
     SOURCE_VARIABLES,
 };
 use crate::jnp::GammaMethod;

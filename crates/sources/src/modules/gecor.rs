@@ -21,9 +21,9 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, read_state, Axes, Quantity, Reference, SpectraOut, BAND_FREQUENCIES,
-    ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA, SOURCE_RADIUS,
-    SOURCE_VARIABLES, THETAS,
+    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
+    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
+    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
 };
 use crate::combustion::{combustion_msp_star, CombustorState, Directivity, TransmissionLoss};
 
@@ -189,7 +189,7 @@ impl Module for Gecor {
             };
             s.check()
                 .map_err(|e| Error::input(format!("GECOR at {}: {}", amb.at(i), e.0)))?;
-            let scale = ax.engines * amb.pressure_scale(i).powi(2);
+            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let v = combustion_msp_star(&s, th, &ax.freqs_hz, radius_star, which, &mut outside);
                 spectra.set(i, k, &v, scale);

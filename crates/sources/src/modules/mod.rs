@@ -29,19 +29,16 @@ pub mod sgljet;
 pub mod shkjet;
 
 use anopp_core::bands::{band_range, Band};
-use anopp_core::constants::{GAMMA, M_AIR, R_BAR};
 use anopp_core::grid::interp1;
 use anopp_core::module::{
     Context, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
+use anopp_core::source_variables::{AmbientColumns, SourceVariables};
 use anopp_core::units::{column_name, UnitSystem};
 use anopp_core::{Column, Dim, Error, Result, Table};
 
 use crate::SourceSpectra;
-
-/// Dry-air gas constant R̄/M, J/(kg K).
-pub(crate) const R_AIR: f64 = R_BAR / M_AIR;
 
 /// SPL written for a zero mean-square pressure (never reached by the
 /// methods here, whose spectra are positive everywhere).
@@ -202,7 +199,7 @@ pub(crate) enum Reference {
 pub(crate) type Quantity = (&'static str, Dim, Reference);
 
 impl Reference {
-    fn at(self, amb: &Ambient, ax: &Axes, i: usize) -> f64 {
+    fn at(self, amb: &SourceVariables, ax: &Axes, i: usize) -> f64 {
         match self {
             Reference::One => 1.0,
             Reference::SoundSpeed => amb.sound_speed[i],
@@ -224,7 +221,7 @@ pub(crate) fn check_source_input(
     quantities: &[Quantity],
 ) -> Result<()> {
     match role {
-        "source_variables" => Ambient::read(Some(t), t).map(|_| ()),
+        "source_variables" => read_ambient(Some(t), t).map(|_| ()),
         r if r == state_role => check_state(t, quantities),
         _ => Ok(()),
     }
@@ -235,9 +232,9 @@ pub(crate) fn check_source_input(
 pub(crate) fn read_state<'a>(
     ctx: &Context<'a>,
     state_role: &str,
-) -> Result<(&'a Table, Ambient, StateAtTimes<'a>)> {
+) -> Result<(&'a Table, SourceVariables, StateAtTimes<'a>)> {
     let table = ctx.input(state_role)?;
-    let amb = Ambient::read(ctx.try_input("source_variables")?, table)?;
+    let amb = read_ambient(ctx.try_input("source_variables")?, table)?;
     let st = StateAtTimes::new(table, &amb)?;
     Ok((table, amb, st))
 }
@@ -249,7 +246,7 @@ pub(crate) struct SpectraOut {
 }
 
 impl SpectraOut {
-    pub fn new(ax: &Axes, amb: &Ambient) -> SpectraOut {
+    pub fn new(ax: &Axes, amb: &SourceVariables) -> SpectraOut {
         SpectraOut {
             spectra: SourceSpectra::zeros(
                 amb.time.clone(),
@@ -288,138 +285,48 @@ impl SpectraOut {
     }
 }
 
-/// Source times and the ambient at each.
-pub(crate) struct Ambient {
-    /// Where the rows come from, for messages.
-    pub origin: String,
-    pub time: Vec<f64>,
-    pub mach: Vec<f64>,
-    pub density: Vec<f64>,
-    pub sound_speed: Vec<f64>,
-    pub temperature: Vec<f64>,
-    pub pressure: Vec<f64>,
-    /// Row labels ("line N") of the table the rows come from.
-    labels: Vec<String>,
+/// Source times and the ambient at each: a bound `source_variables`
+/// table, else the parameter table's own ambient columns (JNP/CNP output),
+/// read by `anopp_core`'s one reader; the methods here also need the
+/// times to increase and the flight to be subsonic.
+pub(crate) fn read_ambient(sv: Option<&Table>, state: &Table) -> Result<SourceVariables> {
+    let (t, names) = match sv {
+        Some(t) => (t, AmbientColumns::TABLE),
+        None => (state, AmbientColumns::ENGINE_OUTPUT),
+    };
+    let hint = if sv.is_none() {
+        " (bind a `source_variables` table, or give JNP/CNP output)"
+    } else {
+        ""
+    };
+    let amb = SourceVariables::read_columns(t, names, hint, 0.0)?;
+    if let Some(i) = amb.time.windows(2).position(|w| !(w[1] > w[0])) {
+        return Err(Error::input(format!(
+            "{}: {}: time_s = {} does not increase",
+            t.origin,
+            t.row_label(i + 1),
+            amb.time[i + 1]
+        )));
+    }
+    if let Some(i) = amb.mach.iter().position(|m| !(0.0..1.0).contains(m)) {
+        return Err(Error::input(format!(
+            "{}: {}: `{}` = {}: expected 0 ≤ M∞ < 1",
+            t.origin,
+            t.row_label(i),
+            names.mach,
+            amb.mach[i]
+        )));
+    }
+    Ok(amb)
 }
 
 fn finite_column(t: &Table, name: &str, positive: bool) -> Result<Vec<f64>> {
     Ok(t.finite_real(name, positive)?.to_vec())
 }
 
-impl Ambient {
-    /// From `source_variables` when given, else from the parameter table.
-    pub fn read(sv: Option<&Table>, state: &Table) -> Result<Ambient> {
-        let (t, names) = match sv {
-            Some(t) => (
-                t,
-                [
-                    "mach",
-                    "density_kg_m3",
-                    "sound_speed_m_s",
-                    "temperature_k",
-                    "pressure_pa",
-                ],
-            ),
-            None => (
-                state,
-                [
-                    "aircraft_mach",
-                    "ambient_density_kg_m3",
-                    "ambient_sound_speed_m_s",
-                    "ambient_temperature_k",
-                    "ambient_pressure_pa",
-                ],
-            ),
-        };
-        if t.rows() == 0 {
-            return Err(Error::input(format!("{}: the table has no rows", t.origin)));
-        }
-        let missing: Vec<&str> = ["time_s", names[0], names[1], names[2]]
-            .into_iter()
-            .filter(|n| !t.has(n))
-            .collect();
-        if !missing.is_empty() {
-            return Err(Error::input(format!(
-                "{}: no column {} for the source times and ambient{}",
-                t.origin,
-                missing
-                    .iter()
-                    .map(|n| format!("`{n}`"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                if sv.is_none() {
-                    " (bind a `source_variables` table, or give JNP/CNP output)"
-                } else {
-                    ""
-                }
-            )));
-        }
-        let time = finite_column(t, schema::TIME_S, false)?;
-        if let Some(i) = time.windows(2).position(|w| !(w[1] > w[0])) {
-            return Err(Error::input(format!(
-                "{}: {}: time_s = {} does not increase",
-                t.origin,
-                t.row_label(i + 1),
-                time[i + 1]
-            )));
-        }
-        let mach = finite_column(t, names[0], false)?;
-        if let Some(i) = mach.iter().position(|m| !(0.0..1.0).contains(m)) {
-            return Err(Error::input(format!(
-                "{}: {}: `{}` = {}: expected 0 ≤ M∞ < 1",
-                t.origin,
-                t.row_label(i),
-                names[0],
-                mach[i]
-            )));
-        }
-        let density = finite_column(t, names[1], true)?;
-        let sound_speed = finite_column(t, names[2], true)?;
-        let temperature = if t.has(names[3]) {
-            finite_column(t, names[3], true)?
-        } else {
-            sound_speed
-                .iter()
-                .map(|c| c * c / (GAMMA * R_AIR))
-                .collect()
-        };
-        let pressure = if t.has(names[4]) {
-            finite_column(t, names[4], true)?
-        } else {
-            density
-                .iter()
-                .zip(&temperature)
-                .map(|(r, t)| r * R_AIR * t)
-                .collect()
-        };
-        Ok(Ambient {
-            origin: t.origin.clone(),
-            labels: (0..t.rows()).map(|i| t.row_label(i)).collect(),
-            time,
-            mach,
-            density,
-            sound_speed,
-            temperature,
-            pressure,
-        })
-    }
-
-    pub fn len(&self) -> usize {
-        self.time.len()
-    }
-
-    /// "table `x` line N (t = T s)".
-    pub fn at(&self, i: usize) -> String {
-        format!(
-            "{} {} (t = {} s)",
-            self.origin, self.labels[i], self.time[i]
-        )
-    }
-
-    /// ρ∞c∞²: the pressure that ⟨p²⟩* is referred to (squared).
-    pub fn pressure_scale(&self, i: usize) -> f64 {
-        self.density[i] * self.sound_speed[i] * self.sound_speed[i]
-    }
+/// ρ∞c∞²: the pressure that ⟨p²⟩* is referred to (squared).
+pub(crate) fn pressure_scale(amb: &SourceVariables, i: usize) -> f64 {
+    amb.density[i] * amb.sound_speed[i] * amb.sound_speed[i]
 }
 
 /// A parameter table read at the source times.
@@ -467,16 +374,7 @@ fn quantity_column(table: &Table, base: &str, dim: Dim) -> Result<(String, bool)
 /// table): its rows, increasing `time_s`, and a finite column for every
 /// quantity the module reads with [`StateAtTimes::stars`].
 pub(crate) fn check_state(table: &Table, quantities: &[Quantity]) -> Result<()> {
-    let amb = Ambient {
-        origin: table.origin.clone(),
-        labels: Vec::new(),
-        time: Vec::new(),
-        mach: Vec::new(),
-        density: Vec::new(),
-        sound_speed: Vec::new(),
-        temperature: Vec::new(),
-        pressure: Vec::new(),
-    };
+    let amb = SourceVariables::default();
     StateAtTimes::new(table, &amb)?;
     for &(base, dim, _) in quantities {
         let (name, _) = quantity_column(table, base, dim)?;
@@ -486,7 +384,7 @@ pub(crate) fn check_state(table: &Table, quantities: &[Quantity]) -> Result<()> 
 }
 
 impl<'a> StateAtTimes<'a> {
-    pub fn new(table: &'a Table, amb: &Ambient) -> Result<Self> {
+    pub fn new(table: &'a Table, amb: &SourceVariables) -> Result<Self> {
         if table.rows() == 0 {
             return Err(Error::input(format!(
                 "{}: the table has no rows",
@@ -522,7 +420,7 @@ impl<'a> StateAtTimes<'a> {
     /// (see [`StateAtTimes::star`]).
     pub fn stars<const N: usize>(
         &self,
-        amb: &Ambient,
+        amb: &SourceVariables,
         ax: &Axes,
         quantities: &[Quantity; N],
     ) -> Result<[Vec<f64>; N]> {
@@ -543,7 +441,7 @@ impl<'a> StateAtTimes<'a> {
     /// dimensionless quantity also a plain `base` column).
     pub fn star(
         &self,
-        amb: &Ambient,
+        amb: &SourceVariables,
         base: &str,
         dim: Dim,
         reference: impl Fn(usize) -> f64,
@@ -562,7 +460,7 @@ impl<'a> StateAtTimes<'a> {
     }
 
     /// The warning for source times outside the parameter table, if any.
-    pub fn warning(&self, amb: &Ambient) -> Option<String> {
+    pub fn warning(&self, amb: &SourceVariables) -> Option<String> {
         (self.outside > 0).then(|| {
             let t = self.times.as_deref().unwrap_or(&[]);
             format!(

@@ -15,9 +15,9 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, read_state, Axes, Quantity, Reference, SpectraOut, BAND_FREQUENCIES,
-    ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA, SOURCE_RADIUS,
-    SOURCE_VARIABLES, THETAS,
+    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
+    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
+    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
 };
 use crate::shock_cell::{shock_msp_star, ShockJet, DEFAULT_SHOCK_CELLS};
 
@@ -142,7 +142,7 @@ impl Module for Shkjet {
             };
             supersonic += usize::from(s.jet_mach > 1.0);
             let fstar = ax.freqs_star(amb.sound_speed[i]);
-            let scale = ax.engines * amb.pressure_scale(i).powi(2);
+            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let p = shock_msp_star(&s, th, &fstar, radius_star, &mut extrapolated);
                 spectra.set(i, k, &p, scale);
