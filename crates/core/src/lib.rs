@@ -24,7 +24,7 @@ pub mod units;
 pub mod value;
 
 pub use error::{Error, ErrorKind, Result};
-pub use flight_path::FlightPath;
+pub use flight_path::{FlightPath, FlightPoint};
 pub use grid::Grid;
 pub use module::{Context, Module, ParamKind, ParamSpec, Params, Severity, TableSlot};
 pub use source_variables::{SourceState, SourceVariables};

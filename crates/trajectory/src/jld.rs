@@ -53,8 +53,8 @@ use crate::jto::JtoTables;
 use crate::rk::{rk4, State};
 use crate::source::{Recorder, Sample};
 use crate::{
-    ambient_at, check_declared, check_path_finite, make_point, Ambient, AmbientState, FlightPath,
-    SourceUpdate, TrajectoryError, G_R,
+    ambient_at, check_declared, check_path_finite, make_point, Ambient, AmbientState, SourceUpdate,
+    Trajectory, TrajectoryError, G_R,
 };
 
 use anopp_core::constants::DEG;
@@ -201,13 +201,13 @@ pub fn jet_landing(
     inputs: &JldInputs,
     tables: &JtoTables,
     ambient: &dyn Ambient,
-) -> Result<FlightPath, TrajectoryError> {
+) -> Result<Trajectory, TrajectoryError> {
     inputs.validate()?;
     let geometry = approach_geometry(inputs);
     let mut rec = Recorder::new(inputs.source_update);
     let (mut points, k) = fly_approach(inputs, tables, ambient, &geometry, &mut rec)?;
     rollout(inputs, tables, ambient, &geometry, &mut rec, &mut points, k)?;
-    let path = FlightPath {
+    let path = Trajectory {
         points,
         source: rec.finish(),
     };

@@ -1,13 +1,15 @@
 //! Flight-path physics of ANOPP (NASA TM-83199 Part 1, sections 2.3–2.6).
 //!
-//! Every method produces the same two outputs, bundled in [`FlightPath`]:
+//! Every method produces the same two outputs, bundled in [`Trajectory`]:
 //!
-//! * the **Flight-Path Table** ([`FlightPoint`]): time, aircraft position in
+//! * the **Flight-Path Table** ([`FlightPoint`], `anopp_core`'s row of
+//!   the table GEO reads): time, aircraft position in
 //!   Earth-fixed flight axes (x along the runway in the direction of flight,
 //!   y to the right, z down; `altitude_m = -z` is the height above the
 //!   runway), body-axis Euler angles and wind-axis Euler angles relative to
 //!   the body (all in radians);
-//! * the **Source Variables Table** ([`SourceVariables`]): source time, Mach
+//! * the **Source Variables Table** ([`SourceState`], `anopp_core`'s row
+//!   of the table the engine and source modules read): source time, Mach
 //!   number, engine power setting, flap setting, landing-gear position and
 //!   the ambient density, sound speed, viscosity and absolute humidity at the
 //!   aircraft, with a new row whenever one of them changes by more than its
@@ -104,83 +106,35 @@ impl Ambient for UniformAmbient {
     }
 }
 
-/// One row of the Flight-Path Table.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlightPoint {
-    /// Flight time, s.
-    pub time_s: f64,
-    /// Longitudinal position (along the runway, direction of flight), m.
-    pub x_m: f64,
-    /// Lateral position (positive to the right), m.
-    pub y_m: f64,
-    /// Vertical position, positive down, m (z = −altitude).
-    pub z_m: f64,
-    /// Height above the runway, m (= −z).
-    pub altitude_m: f64,
-    /// Body-axis Euler angle ψ_b (heading), rad.
-    pub body_psi_rad: f64,
-    /// Body-axis Euler angle θ_b (pitch), rad.
-    pub body_theta_rad: f64,
-    /// Body-axis Euler angle φ_b (bank), rad.
-    pub body_phi_rad: f64,
-    /// Wind-axis Euler angle relative to the body ψ_wb (= 0, no sideslip), rad.
-    pub wind_psi_rad: f64,
-    /// Wind-axis Euler angle relative to the body θ_wb (= −α), rad.
-    pub wind_theta_rad: f64,
-    /// Wind-axis Euler angle relative to the body φ_wb (= 0), rad.
-    pub wind_phi_rad: f64,
-    /// Airspeed (= ground speed, still air), m/s.
-    pub speed_m_s: f64,
-    /// Flight-path (climb) angle θ_w, positive climbing, rad.
-    pub flight_path_angle_rad: f64,
-    /// Flight-path heading ψ_w, rad (0 along +x, positive towards +y).
-    pub heading_rad: f64,
-    /// Angle of attack α, rad.
-    pub alpha_rad: f64,
-    /// Flight Mach number V/c.
-    pub mach: f64,
-}
+/// One row of the Flight-Path Table (defined with the table's reader and
+/// writer in `anopp_core`, which GEO and FPT read it with).
+pub use anopp_core::flight_path::FlightPoint;
 
-/// One row of the Source Variables Table.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SourceVariables {
-    /// Source time, s.
-    pub time_s: f64,
-    /// Flight Mach number.
-    pub mach: f64,
-    /// Engine power setting (units of the engine table; percent max thrust
-    /// in the manual).
-    pub power_setting: f64,
-    /// Flap setting, deg.
-    pub flap_deg: f64,
-    /// Landing-gear position: 1 down, 0 up.
-    pub gear_down: f64,
-    /// Ambient density, kg/m³.
-    pub density_kg_m3: f64,
-    /// Ambient speed of sound, m/s.
-    pub sound_speed_m_s: f64,
-    /// Ambient dynamic viscosity, kg/(m·s).
-    pub viscosity_kg_m_s: f64,
-    /// Ambient absolute humidity, percent mole fraction.
-    pub humidity_pct_mole: f64,
-}
+/// One row of the Source Variables Table (defined with the table's reader
+/// and writer in `anopp_core`, which the engine and source-noise modules
+/// read it with).
+pub use anopp_core::source_variables::SourceState;
 
-/// The two output tables of every method.
+/// What every method computes: the rows of its two output tables, the
+/// flight path and the source variables. Not `anopp_core`'s
+/// [`anopp_core::FlightPath`] (GEO's interpolable path, read from the
+/// first table): a trajectory also carries the second table, and its rows
+/// are built and appended to one at a time.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct FlightPath {
+pub struct Trajectory {
     /// Flight-Path Table, increasing time.
     pub points: Vec<FlightPoint>,
     /// Source Variables Table, increasing source time. The last row is always
     /// at the final time of the path.
-    pub source: Vec<SourceVariables>,
+    pub source: Vec<SourceState>,
 }
 
-impl FlightPath {
+impl Trajectory {
     /// Append `other` (which must start where `self` ends, as with the SFO
     /// APPEND flag). A point or source row of `other` at the same time as the
     /// last one of `self` replaces it (the join is stored once, with the
     /// attitude and configuration of the new segment).
-    pub fn append(&mut self, other: FlightPath) -> Result<(), TrajectoryError> {
+    pub fn append(&mut self, other: Trajectory) -> Result<(), TrajectoryError> {
         const EPS: f64 = 1e-9;
         if let (Some(last), Some(first)) = (self.points.last(), other.points.first()) {
             if first.time_s < last.time_s - EPS {
@@ -452,7 +406,7 @@ pub(crate) fn make_point(
     }
 }
 
-pub(crate) fn check_path_finite(path: &FlightPath) -> Result<(), TrajectoryError> {
+pub(crate) fn check_path_finite(path: &Trajectory) -> Result<(), TrajectoryError> {
     for p in &path.points {
         let v = [
             p.time_s,

@@ -6,7 +6,7 @@
 //! one segment being the initial conditions of the next (the APPEND flag):
 //! [`fly_segments`] does that for a slice of segments; [`fly_segment`] flies
 //! one segment (APPEND = FALSE) and returns its final conditions ([`SfoState`])
-//! so a caller can continue, joining paths with [`crate::FlightPath::append`].
+//! so a caller can continue, joining paths with [`crate::Trajectory::append`].
 //!
 //! # Equations
 //!
@@ -59,7 +59,7 @@
 use crate::source::{Recorder, Sample};
 use crate::{
     ambient_at, check_finite, check_nonneg, check_path_finite, check_pos, check_range, make_point,
-    Ambient, FlightPath, SourceUpdate, TrajectoryError,
+    Ambient, SourceUpdate, Trajectory, TrajectoryError,
 };
 
 /// Flight conditions at the start (or end) of a segment — the manual's
@@ -244,7 +244,7 @@ pub fn fly_segment(
     segment: &SfoSegment,
     ambient: &dyn Ambient,
     options: &SfoOptions,
-) -> Result<(FlightPath, SfoState), TrajectoryError> {
+) -> Result<(Trajectory, SfoState), TrajectoryError> {
     initial.validate()?;
     segment.validate()?;
     options.validate()?;
@@ -420,7 +420,7 @@ pub fn fly_segment(
             s.amb.sound_speed_m_s,
         ));
     }
-    let path = FlightPath {
+    let path = Trajectory {
         points,
         source: rec.finish(),
     };
@@ -446,7 +446,7 @@ pub fn fly_segments(
     segments: &[SfoSegment],
     ambient: &dyn Ambient,
     options: &SfoOptions,
-) -> Result<FlightPath, TrajectoryError> {
+) -> Result<Trajectory, TrajectoryError> {
     if segments.is_empty() {
         return Err(TrajectoryError::InvalidParameter {
             name: "segments",
@@ -454,7 +454,7 @@ pub fn fly_segments(
         });
     }
     let mut state = *initial;
-    let mut path = FlightPath::default();
+    let mut path = Trajectory::default();
     for seg in segments {
         let (p, s) = fly_segment(&state, seg, ambient, options)?;
         path.append(p)?;

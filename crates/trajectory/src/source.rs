@@ -1,6 +1,6 @@
 //! Source Variables Table recorder shared by all methods.
 
-use crate::{AmbientState, SourceUpdate, SourceVariables};
+use crate::{AmbientState, SourceState, SourceUpdate};
 
 /// One candidate sample of the source variables.
 #[derive(Debug, Clone, Copy)]
@@ -14,8 +14,8 @@ pub(crate) struct Sample {
 }
 
 impl Sample {
-    fn row(&self) -> SourceVariables {
-        SourceVariables {
+    fn row(&self) -> SourceState {
+        SourceState {
             time_s: self.time_s,
             mach: self.speed_m_s / self.amb.sound_speed_m_s,
             power_setting: self.power,
@@ -30,7 +30,7 @@ impl Sample {
 }
 
 pub(crate) struct Recorder {
-    pub rows: Vec<SourceVariables>,
+    pub rows: Vec<SourceState>,
     crit: SourceUpdate,
     last_sample: Option<Sample>,
 }
@@ -89,7 +89,7 @@ impl Recorder {
 
     /// Close the table with a row at the final time (so the table spans the
     /// whole path).
-    pub fn finish(mut self) -> Vec<SourceVariables> {
+    pub fn finish(mut self) -> Vec<SourceState> {
         if let Some(s) = self.last_sample {
             let need = self
                 .rows

@@ -11,7 +11,7 @@ use anopp_core::csvio::{interpret_units, read_csv};
 
 use anopp_core::{ErrorKind, Location, Table, UnitSystem, Value};
 use atmosphere::{atmosphere, isa_levels, AtmosphereInput};
-use trajectory::{path_tables, FlightPath, Upa};
+use trajectory::{path_tables, Trajectory, Upa};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const FT: f64 = 0.3048;
@@ -130,7 +130,7 @@ fn straight_climb_in_feet_speed_and_mach_closed_form() {
     )
     .unwrap();
     // exactly the columns SFO/JTO/JLD/FLI write
-    let (fp0, sv0) = path_tables(&FlightPath::default());
+    let (fp0, sv0) = path_tables(&Trajectory::default());
     let names = |t: &Table| t.columns.iter().map(|c| c.name()).collect::<Vec<_>>();
     assert_eq!(names(&out.fp), names(&fp0));
     assert_eq!(names(&out.sv), names(&sv0));

@@ -102,7 +102,7 @@ use crate::rk::{controlled_step, locate_event, rk4, State};
 use crate::tables::{GearDragTable, Grid2, Table1};
 use crate::{
     ambient_at, check_declared, check_nonneg, check_path_finite, make_point, Ambient, AmbientState,
-    FlightPath, FlightPoint, SourceVariables, TrajectoryError, G_R,
+    FlightPoint, SourceState, Trajectory, TrajectoryError, G_R,
 };
 
 use anopp_core::constants::DEG;
@@ -301,7 +301,7 @@ pub enum FliEnd {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FliResult {
     /// The flight-path and source-variables tables.
-    pub path: FlightPath,
+    pub path: Trajectory,
     /// Mass, forces and ground contact at each flight-path point.
     pub history: Vec<FliState>,
     /// Lift-off time, if the aircraft left the runway.
@@ -386,7 +386,7 @@ pub fn flight_dynamics(
         });
         Ok(())
     };
-    let source_row = |t: f64, y: &State| -> Result<SourceVariables, TrajectoryError> {
+    let source_row = |t: f64, y: &State| -> Result<SourceState, TrajectoryError> {
         let air = model.air(y[3])?;
         let (_, flap, power) = tables.controls.at(t);
         Ok(Rows::row(t, y[0], power, flap, model.gear_down(t), &air))
@@ -557,7 +557,7 @@ pub fn flight_dynamics(
     }
     record(t, &y, ground, &mut points, &mut history)?;
     rows.force(source_row(t, &y)?, y[0]);
-    let path = FlightPath {
+    let path = Trajectory {
         points,
         source: rows.rows,
     };

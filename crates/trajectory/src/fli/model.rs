@@ -142,7 +142,7 @@ pub(super) fn check_controls(tab: &FliTables) -> Result<(), TrajectoryError> {
 
 /// Own Source Variables recorder (ΔV criterion of 2.3).
 pub(super) struct Rows {
-    pub(super) rows: Vec<SourceVariables>,
+    pub(super) rows: Vec<SourceState>,
     pub(super) v_row: f64,
     pub(super) relative: f64,
 }
@@ -155,8 +155,8 @@ impl Rows {
         flap: f64,
         gear: bool,
         a: &AmbientState,
-    ) -> SourceVariables {
-        SourceVariables {
+    ) -> SourceState {
+        SourceState {
             time_s: t,
             mach: v / a.sound_speed_m_s,
             power_setting: power,
@@ -168,7 +168,7 @@ impl Rows {
             humidity_pct_mole: a.humidity_pct_mole,
         }
     }
-    pub(super) fn force(&mut self, r: SourceVariables, v: f64) {
+    pub(super) fn force(&mut self, r: SourceState, v: f64) {
         if let Some(l) = self.rows.last() {
             if (l.time_s - r.time_s).abs() <= 1e-9 {
                 self.rows.pop();
@@ -177,7 +177,7 @@ impl Rows {
         self.rows.push(r);
         self.v_row = v;
     }
-    pub(super) fn ambient_changed(&self, r: &SourceVariables) -> bool {
+    pub(super) fn ambient_changed(&self, r: &SourceState) -> bool {
         let Some(l) = self.rows.last() else {
             return true;
         };

@@ -101,7 +101,7 @@ use anopp_core::constants::DEG;
 
 use crate::tables::{GearDragTable, LiftDragTable, ThrustTable};
 use crate::{
-    check_declared, check_path_finite, Ambient, FlightPath, SourceUpdate, TrajectoryError, G_R,
+    check_declared, check_path_finite, Ambient, SourceUpdate, Trajectory, TrajectoryError, G_R,
 };
 use ground::Flight;
 use model::Model;
@@ -297,7 +297,7 @@ pub fn jet_takeoff(
     inputs: &JtoInputs,
     tables: &JtoTables,
     ambient: &dyn Ambient,
-) -> Result<FlightPath, TrajectoryError> {
+) -> Result<Trajectory, TrajectoryError> {
     inputs.validate()?;
     let p = inputs;
     let model = Model {
@@ -330,7 +330,7 @@ pub fn jet_takeoff(
         fl.points.push(fl.point(t, &y, c, 0.0, 0.0, 0.0));
     }
 
-    let path = FlightPath {
+    let path = Trajectory {
         points: fl.points,
         source: fl.rec.finish(),
     };

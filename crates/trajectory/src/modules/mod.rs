@@ -52,16 +52,16 @@ use anopp_core::module::{
     Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
-use anopp_core::table::{Column, Table};
+use anopp_core::table::Table;
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 use atmosphere::Atmosphere;
 
 use crate::{
-    fly_segment, jet_landing, jet_takeoff, Ambient, AmbientState, FlightPath, FlightPoint,
-    GearDragTable, GearReset, Grid2, JldInputs, JldSegment, JtoCutback, JtoInputs, JtoTables,
-    JtoTurn, LiftDragTable, SfoFinalAltitude, SfoOptions, SfoSegment, SfoState, SourceUpdate,
-    SourceVariables, Table1, ThrustTable, TrajectoryError,
+    fly_segment, jet_landing, jet_takeoff, Ambient, AmbientState, FlightPoint, GearDragTable,
+    GearReset, Grid2, JldInputs, JldSegment, JtoCutback, JtoInputs, JtoTables, JtoTurn,
+    LiftDragTable, SfoFinalAltitude, SfoOptions, SfoSegment, SfoState, SourceState, SourceUpdate,
+    Table1, ThrustTable, Trajectory, TrajectoryError,
 };
 
 /// ATM's atmosphere as the trajectory methods' ambient model: altitude above
@@ -215,7 +215,7 @@ pub(crate) fn runway_altitude(p: &Params, atm: &Atmosphere) -> Result<f64> {
 /// Warn when the path leaves the altitude range of the atmosphere table.
 pub(crate) fn warn_outside_atmosphere(
     ctx: &mut Context,
-    path: &FlightPath,
+    path: &Trajectory,
     atm: &Atmosphere,
     zref: f64,
 ) {
@@ -276,156 +276,25 @@ pub(crate) fn map_err_with(
     }
 }
 
-/// A column named by its SI name in [`schema`] (the quantity is the name
-/// without the SI suffix of `dim`).
-fn si_column(name: &str, dim: Dim, data: Vec<f64>) -> Column {
-    let suffix = dim.suffix(anopp_core::units::UnitSystem::Si);
-    let quantity = name
-        .strip_suffix(suffix)
-        .and_then(|q| q.strip_suffix('_'))
-        .filter(|_| !suffix.is_empty())
-        .unwrap_or(name);
-    Column::real(quantity, dim, data)
-}
-
 /// The `flight_path` and `source_variables` tables of a path.
-pub fn path_tables(path: &FlightPath) -> (Table, Table) {
-    let pts = &path.points;
-    let col = |name: &str, dim: Dim, f: fn(&FlightPoint) -> f64| {
-        si_column(name, dim, pts.iter().map(f).collect())
-    };
-    let fp = Table::new("")
-        .with(col(schema::TIME_S, Dim::Time, |p| p.time_s))
-        .with(col(schema::X_M, Dim::Length, |p| p.x_m))
-        .with(col(schema::Y_M, Dim::Length, |p| p.y_m))
-        .with(col(schema::Z_M, Dim::Length, |p| p.z_m))
-        .with(col(schema::ALTITUDE_M, Dim::Length, |p| p.altitude_m))
-        .with(col(schema::BODY_PSI_DEG, Dim::Angle, |p| {
-            p.body_psi_rad.to_degrees()
-        }))
-        .with(col(schema::BODY_THETA_DEG, Dim::Angle, |p| {
-            p.body_theta_rad.to_degrees()
-        }))
-        .with(col(schema::BODY_PHI_DEG, Dim::Angle, |p| {
-            p.body_phi_rad.to_degrees()
-        }))
-        .with(col(schema::WIND_PSI_DEG, Dim::Angle, |p| {
-            p.wind_psi_rad.to_degrees()
-        }))
-        .with(col(schema::WIND_THETA_DEG, Dim::Angle, |p| {
-            p.wind_theta_rad.to_degrees()
-        }))
-        .with(col(schema::WIND_PHI_DEG, Dim::Angle, |p| {
-            p.wind_phi_rad.to_degrees()
-        }))
-        .with(col(schema::SPEED_M_S, Dim::Velocity, |p| p.speed_m_s))
-        .with(col(schema::FLIGHT_PATH_ANGLE_DEG, Dim::Angle, |p| {
-            p.flight_path_angle_rad.to_degrees()
-        }))
-        .with(col(schema::MACH, Dim::None, |p| p.mach));
-    let src = &path.source;
-    let scol = |name: &str, dim: Dim, f: fn(&SourceVariables) -> f64| {
-        si_column(name, dim, src.iter().map(f).collect())
-    };
-    let sv = Table::new("")
-        .with(scol(schema::TIME_S, Dim::Time, |s| s.time_s))
-        .with(scol(schema::MACH, Dim::None, |s| s.mach))
-        .with(scol(schema::POWER_SETTING, Dim::None, |s| s.power_setting))
-        .with(scol(schema::FLAP_DEG, Dim::Angle, |s| s.flap_deg))
-        .with(scol(schema::GEAR_DOWN, Dim::None, |s| s.gear_down))
-        .with(scol(schema::DENSITY_KG_M3, Dim::Density, |s| {
-            s.density_kg_m3
-        }))
-        .with(scol(schema::SOUND_SPEED_M_S, Dim::Velocity, |s| {
-            s.sound_speed_m_s
-        }))
-        .with(scol(schema::VISCOSITY_KG_M_S, Dim::Viscosity, |s| {
-            s.viscosity_kg_m_s
-        }))
-        .with(scol(schema::HUMIDITY_PCT_MOLE, Dim::PercentMole, |s| {
-            s.humidity_pct_mole
-        }));
-    (fp, sv)
+pub fn path_tables(path: &Trajectory) -> (Table, Table) {
+    (
+        FlightPoint::table(&path.points),
+        SourceState::table(&path.source),
+    )
 }
 
-/// Rebuild a [`FlightPath`] from `flight_path` and `source_variables`
+/// Rebuild a [`Trajectory`] from `flight_path` and `source_variables`
 /// tables (as written by these modules, or LOADed with the same columns).
 /// Heading is taken as ψ_b and α as −θ_wb.
-pub fn path_from_tables(flight_path: &Table, source: &Table) -> Result<FlightPath> {
-    let f = |n: &str| flight_path.real(n);
-    let (t, x, y, z, h) = (
-        f(schema::TIME_S)?,
-        f(schema::X_M)?,
-        f(schema::Y_M)?,
-        f(schema::Z_M)?,
-        f(schema::ALTITUDE_M)?,
-    );
-    let (bpsi, bth, bphi) = (
-        f(schema::BODY_PSI_DEG)?,
-        f(schema::BODY_THETA_DEG)?,
-        f(schema::BODY_PHI_DEG)?,
-    );
-    let (wpsi, wth, wphi) = (
-        f(schema::WIND_PSI_DEG)?,
-        f(schema::WIND_THETA_DEG)?,
-        f(schema::WIND_PHI_DEG)?,
-    );
-    let (v, gam, mach) = (
-        f(schema::SPEED_M_S)?,
-        f(schema::FLIGHT_PATH_ANGLE_DEG)?,
-        f(schema::MACH)?,
-    );
-    let points = (0..flight_path.rows())
-        .map(|i| FlightPoint {
-            time_s: t[i],
-            x_m: x[i],
-            y_m: y[i],
-            z_m: z[i],
-            altitude_m: h[i],
-            body_psi_rad: bpsi[i].to_radians(),
-            body_theta_rad: bth[i].to_radians(),
-            body_phi_rad: bphi[i].to_radians(),
-            wind_psi_rad: wpsi[i].to_radians(),
-            wind_theta_rad: wth[i].to_radians(),
-            wind_phi_rad: wphi[i].to_radians(),
-            speed_m_s: v[i],
-            flight_path_angle_rad: gam[i].to_radians(),
-            heading_rad: bpsi[i].to_radians(),
-            alpha_rad: -wth[i].to_radians(),
-            mach: mach[i],
-        })
-        .collect();
-    let s = |n: &str| source.real(n);
-    let (st, sm, pw, fl, gd) = (
-        s(schema::TIME_S)?,
-        s(schema::MACH)?,
-        s(schema::POWER_SETTING)?,
-        s(schema::FLAP_DEG)?,
-        s(schema::GEAR_DOWN)?,
-    );
-    let (rho, c, mu, hum) = (
-        s(schema::DENSITY_KG_M3)?,
-        s(schema::SOUND_SPEED_M_S)?,
-        s(schema::VISCOSITY_KG_M_S)?,
-        s(schema::HUMIDITY_PCT_MOLE)?,
-    );
-    let source = (0..source.rows())
-        .map(|i| SourceVariables {
-            time_s: st[i],
-            mach: sm[i],
-            power_setting: pw[i],
-            flap_deg: fl[i],
-            gear_down: gd[i],
-            density_kg_m3: rho[i],
-            sound_speed_m_s: c[i],
-            viscosity_kg_m_s: mu[i],
-            humidity_pct_mole: hum[i],
-        })
-        .collect();
-    Ok(FlightPath { points, source })
+pub fn path_from_tables(flight_path: &Table, source: &Table) -> Result<Trajectory> {
+    Ok(Trajectory {
+        points: FlightPoint::rows_of(flight_path)?,
+        source: SourceState::rows_of(source)?,
+    })
 }
 
-pub(crate) fn output_path(ctx: &mut Context, path: &FlightPath) -> Result<()> {
+pub(crate) fn output_path(ctx: &mut Context, path: &Trajectory) -> Result<()> {
     let (fp, sv) = path_tables(path);
     ctx.output("flight_path", fp)?;
     ctx.output("source_variables", sv)

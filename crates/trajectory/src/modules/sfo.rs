@@ -310,7 +310,7 @@ impl Sfo {
     }
 
     /// Initial conditions: from the previous path (append) or the parameters.
-    fn initial(ctx: &Context) -> Result<(SfoState, Option<FlightPath>)> {
+    fn initial(ctx: &Context) -> Result<(SfoState, Option<Trajectory>)> {
         let p = ctx.params;
         if !p.bool("append")? {
             let r = |k: &str| -> Result<f64> { Ok(p.opt_real(k)?.unwrap_or(0.0)) };

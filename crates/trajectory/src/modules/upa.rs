@@ -71,7 +71,7 @@ use crate::modules::{
 };
 use crate::source::{Recorder, Sample};
 use crate::{
-    ambient_at, check_path_finite, Ambient, FlightPath, FlightPoint, SourceUpdate, TrajectoryError,
+    ambient_at, check_path_finite, Ambient, FlightPoint, SourceUpdate, Trajectory, TrajectoryError,
 };
 
 use anopp_core::constants::DEG;
@@ -311,7 +311,7 @@ pub fn user_path(
     input: &UserPathInput,
     options: &UserPathOptions,
     ambient: &dyn Ambient,
-) -> std::result::Result<FlightPath, TrajectoryError> {
+) -> std::result::Result<Trajectory, TrajectoryError> {
     input.validate()?;
     options.validate()?;
     let n = input.time_s.len();
@@ -385,7 +385,7 @@ pub fn user_path(
             rec.offer(s);
         }
     }
-    let path = FlightPath {
+    let path = Trajectory {
         points,
         source: rec.finish(),
     };
