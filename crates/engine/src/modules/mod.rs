@@ -19,7 +19,7 @@
 //! table is consistent (always so when `temperature_k`/`pressure_pa` are
 //! absent). The ambient columns written out echo the input columns.
 //! The table is read by `anopp_core`'s [`SourceVariables`], the one reader
-//! the source-noise modules use too; [`Referred`] adds the references of
+//! the source-noise modules use too; `Referred` adds the references of
 //! the referred engine variables.
 //!
 //! # Engine-state tables
