@@ -19,14 +19,16 @@ pub mod load;
 pub mod module;
 pub mod params;
 pub mod schema;
+pub mod source_variables;
 pub mod table;
 pub mod units;
 pub mod value;
 
 pub use error::{Error, ErrorKind, Result};
-pub use flight_path::FlightPath;
+pub use flight_path::{FlightPath, FlightPoint};
 pub use grid::Grid;
 pub use module::{Context, Module, ParamKind, ParamSpec, Params, Severity, TableSlot};
+pub use source_variables::{SourceState, SourceVariables};
 pub use table::{Column, ColumnData, Table};
 pub use units::{Dim, UnitSystem};
 pub use value::{Location, Value};
