@@ -34,7 +34,7 @@ pub(crate) struct Step {
 /// step-doubling estimate of the local error, |y_(2×h/2) − y_h| / 15 per
 /// component, is within `tol · max(1, |y|)`. At `h_min` the step is accepted
 /// whatever the estimate. The more accurate two-half-step result is returned.
-pub(crate) fn controlled_step<F: FnMut(f64, &State) -> State>(
+fn controlled_step<F: FnMut(f64, &State) -> State>(
     f: &mut F,
     t: f64,
     y: &State,
@@ -70,11 +70,45 @@ pub(crate) fn controlled_step<F: FnMut(f64, &State) -> State>(
     }
 }
 
+/// Step-size limits and tolerance of an integration (JTO's and FLI's
+/// `min_step_s`, `max_step_s`, `tolerance`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepControl {
+    pub min_step_s: f64,
+    pub max_step_s: f64,
+    pub tolerance: f64,
+}
+
+/// One step of the integration loop of JTO and FLI: `controlled_step` from
+/// a try of `h_try` (never below the minimum step, or `h_try` if that is
+/// smaller), and the step to try next after it (the previous step being
+/// `h_step`).
+pub(crate) fn advance<F: FnMut(f64, &State) -> State>(
+    f: &mut F,
+    t: f64,
+    y: &State,
+    h_try: f64,
+    h_step: f64,
+    c: StepControl,
+) -> (Step, f64) {
+    let st = controlled_step(
+        f,
+        t,
+        y,
+        h_try,
+        c.min_step_s.min(h_try),
+        c.max_step_s,
+        c.tolerance,
+    );
+    let next = next_step(&st, h_try, h_step, c.max_step_s);
+    (st, next)
+}
+
 /// The step to try next after `controlled_step` accepted `st` from a try of
 /// `h_try` (the previous step being `h_step`): the controller's suggestion,
 /// but not below the previous step when the try was only clipped by a
 /// limit (event, output time), and never above `max_step`.
-pub(crate) fn next_step(st: &Step, h_try: f64, h_step: f64, max_step: f64) -> f64 {
+fn next_step(st: &Step, h_try: f64, h_step: f64, max_step: f64) -> f64 {
     if (st.h - h_try).abs() <= 1e-15 * h_try.max(1.0) {
         st.h_next
             .max(if h_try < h_step { h_step } else { 0.0 })

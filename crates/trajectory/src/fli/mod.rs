@@ -98,7 +98,7 @@
 
 use std::cell::RefCell;
 
-use crate::rk::{controlled_step, locate_event, rk4, State};
+use crate::rk::{advance, locate_event, rk4, State, StepControl};
 use crate::tables::{GearDragTable, Grid2, Table1};
 use crate::{
     ambient_at, check_declared, check_nonneg, check_path_finite, make_point, Ambient, AmbientState,
@@ -402,6 +402,11 @@ pub fn flight_dynamics(
     let mut k_out: u64 = 1;
     let out_time = |k: u64| t1 + k as f64 * p.dt_s;
     let mut h_step = p.max_step_s.min(p.dt_s);
+    let control = StepControl {
+        min_step_s: p.min_step_s,
+        max_step_s: p.max_step_s,
+        tolerance: p.tolerance,
+    };
     let v_min = 1.0;
     let end: FliEnd;
     let mut iterations: u64 = 0;
@@ -434,19 +439,11 @@ pub fn flight_dynamics(
                 }
             }
         };
-        let st = controlled_step(
-            &mut f,
-            t,
-            &y,
-            h_try,
-            p.min_step_s.min(h_try),
-            p.max_step_s,
-            p.tolerance,
-        );
+        let (st, next) = advance(&mut f, t, &y, h_try, h_step, control);
         if let Some(e) = take_err() {
             return Err(e);
         }
-        h_step = crate::rk::next_step(&st, h_try, h_step, p.max_step_s);
+        h_step = next;
         let mut h_used = st.h;
         let mut y1 = st.y;
 

@@ -8,7 +8,7 @@ use std::cell::RefCell;
 use anopp_core::constants::DEG;
 
 use super::model::{Model, Phase};
-use crate::rk::{controlled_step, locate_event, rk4, State};
+use crate::rk::{advance, locate_event, rk4, State, StepControl};
 use crate::source::{Recorder, Sample};
 use crate::{make_point, AmbientState, FlightPoint, TrajectoryError};
 
@@ -198,6 +198,11 @@ impl<'a> Flight<'a> {
         let mut rotation_done = false;
         let mut k_out = self.k_out;
         let mut h_step = p.max_step_s.min(p.dt_s);
+        let control = StepControl {
+            min_step_s: p.min_step_s,
+            max_step_s: p.max_step_s,
+            tolerance: p.tolerance,
+        };
         let mut iterations: u64 = 0;
         let mut finished = false;
         while !finished {
@@ -248,19 +253,11 @@ impl<'a> Flight<'a> {
             let hlim = step_limit(model, t, self.out_time(k_out), t_climb, rate, y[4]);
             let h_try = h_step.min(hlim);
             let mut f = stage_rates(model, &set_err, phase, rate, y[4], t_climb);
-            let st = controlled_step(
-                &mut f,
-                t,
-                &y,
-                h_try,
-                p.min_step_s.min(h_try),
-                p.max_step_s,
-                p.tolerance,
-            );
+            let (st, next) = advance(&mut f, t, &y, h_try, h_step, control);
             if let Some(e) = take_err() {
                 return Err(e);
             }
-            h_step = crate::rk::next_step(&st, h_try, h_step, p.max_step_s);
+            h_step = next;
             let mut h_used = st.h;
             let mut y1 = st.y;
 
