@@ -83,7 +83,7 @@ pub fn step_index(axis: &[f64], x: f64) -> usize {
 }
 
 /// Bracketing index and weight of `x` on a sorted axis: value =
-/// (1 − w)·v[i] + w·v[i+1]. Clamped outside. A NaN `x` (a computation that
+/// (1 − w)·v\[i\] + w·v\[i+1\]. Clamped outside. A NaN `x` (a computation that
 /// has gone wrong upstream) gives weight NaN, so that the NaN reaches the
 /// result and is refused where tables are checked, instead of a panic here.
 pub fn bracket(axis: &[f64], x: f64) -> (usize, f64) {

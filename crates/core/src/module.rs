@@ -160,7 +160,7 @@ impl<'a> Context<'a> {
         self.files.push((name.into(), text));
     }
     /// Something the user should look at: the result may be less than
-    /// what was asked for. Prefixed "warning: <label>: ".
+    /// what was asked for. Prefixed `"warning: <label>: "`.
     pub fn warn(&mut self, message: impl Into<String>) {
         self.warnings
             .push(format!("warning: {}: {}", self.label, message.into()));
