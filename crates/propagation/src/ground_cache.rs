@@ -172,15 +172,106 @@ impl ReflectionCache {
     }
 
     /// G at every subband of a located cell into `out` (one per
-    /// frequency), four subbands at a time: the exp, sin and cos of eq (18)
-    /// by `wide`'s vector polynomials (within a few ulp of libm's), the
-    /// footprint's inner loop. [`ReflectionCache::factor_in`] is the scalar
-    /// form.
+    /// frequency), the footprint's inner loop: the exp, sin and cos of
+    /// eq (18) by `wide`'s polynomials (within a few ulp of libm's) written
+    /// lane by lane ([`crate::vmath`]), so that LLVM vectorises the loop, 4
+    /// lanes wide where the CPU has AVX2. The bits are those of
+    /// [`ReflectionCache::factors_in_wide`] on every machine;
+    /// [`ReflectionCache::factor_in`] is the scalar (libm) form.
     pub fn factors_in(&self, cell: &CacheCell, epsilon: f64, out: &mut Vec<f64>) {
-        use wide::{f64x4, CmpLt};
         let nf = self.wavenumbers.len();
         out.clear();
         out.resize(nf, 0.0);
+        #[cfg(target_arch = "x86_64")]
+        let done = if crate::vmath::avx2() {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { self.factors_lanes_avx2(cell, epsilon, out) }
+        } else {
+            self.factors_lanes(cell, epsilon, out)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = self.factors_lanes(cell, epsilon, out);
+        if !done {
+            self.factors_in_wide(cell, epsilon, out);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn factors_lanes_avx2(&self, cell: &CacheCell, epsilon: f64, out: &mut [f64]) -> bool {
+        self.factors_lanes(cell, epsilon, out)
+    }
+
+    /// The lane form of [`ReflectionCache::factors_in_wide`]: false (and
+    /// `out` to be recomputed) when a phase is too large for the lane sine
+    /// (|x| > 3e15 rad, or not finite).
+    #[inline(always)]
+    fn factors_lanes(&self, cell: &CacheCell, epsilon: f64, out: &mut [f64]) -> bool {
+        use crate::vmath::{exp_lane, sin_cos_lane};
+        let nf = self.wavenumbers.len();
+        let chunks = nf / 4 * 4;
+        let (ic, ir, wc, wr) = (cell.ic, cell.ir, cell.wc, cell.wr);
+        let start = |c: usize, r: usize| (c * R2_POINTS + r) * nf;
+        let [s0, s1, s2, s3] = [
+            start(ic, ir),
+            start(ic + 1, ir),
+            start(ic, ir + 1),
+            start(ic + 1, ir + 1),
+        ];
+        let [w0, w1, w2, w3] = [
+            (1.0 - wc) * (1.0 - wr),
+            wc * (1.0 - wr),
+            (1.0 - wc) * wr,
+            wc * wr,
+        ];
+        let (qr, qi) = (&self.q_re, &self.q_im);
+        let (re0, re1, re2, re3) = (
+            &qr[s0..s0 + chunks],
+            &qr[s1..s1 + chunks],
+            &qr[s2..s2 + chunks],
+            &qr[s3..s3 + chunks],
+        );
+        let (im0, im1, im2, im3) = (
+            &qi[s0..s0 + chunks],
+            &qi[s1..s1 + chunks],
+            &qi[s2..s2 + chunks],
+            &qi[s3..s3 + chunks],
+        );
+        let k = &self.wavenumbers[..chunks];
+        let a = self.ground.incoherence;
+        let dr = cell.k_dr_per_k;
+        let mut ok = true;
+        for (j, o) in out[..chunks].iter_mut().enumerate() {
+            let re = 0.0 + re0[j] * w0 + re1[j] * w1 + re2[j] * w2 + re3[j] * w3;
+            let im = 0.0 + im0[j] * w0 + im1[j] * w1 + im2[j] * w2 + im3[j] * w3;
+            let x = k[j] * dr;
+            let ax = a * x;
+            let coherence = exp_lane(0.0 - ax * ax);
+            let (sin, cos, ok_x) = sin_cos_lane(x);
+            let ex = epsilon * x;
+            let (sin_ex, _, ok_ex) = sin_cos_lane(ex);
+            // sinc(εx), as ground::sinc: its series below 1e-4.
+            let sinc = if ex.abs() < 1e-4 {
+                1.0 - ex * ex / 6.0
+            } else {
+                sin_ex / ex
+            };
+            let g = 1.0 + (re * re + im * im) + 2.0 * coherence * sinc * (re * cos - im * sin);
+            *o = if g > 0.0 { g } else { 0.0 };
+            ok &= ok_x & ok_ex;
+        }
+        for (j, o) in out.iter_mut().enumerate().skip(chunks) {
+            *o = self.factor_in(j, cell, epsilon);
+        }
+        ok
+    }
+
+    /// [`ReflectionCache::factors_in`] by `wide`'s f64x4 (the form before
+    /// the lanes; on SSE2 the same operations): the reference of the tests
+    /// and the fallback for phases the lane sine does not take.
+    pub fn factors_in_wide(&self, cell: &CacheCell, epsilon: f64, out: &mut [f64]) {
+        use wide::{f64x4, CmpLt};
+        let nf = self.wavenumbers.len();
         let (ic, ir, wc, wr) = (cell.ic, cell.ir, cell.wc, cell.wr);
         let start = |c: usize, r: usize| (c * R2_POINTS + r) * nf;
         let starts = [
@@ -224,6 +315,88 @@ impl ReflectionCache {
         }
         for (j, o) in out.iter_mut().enumerate().skip(4 * chunks) {
             *o = self.factor_in(j, cell, epsilon);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground::reflection_geometry_from_elevation;
+
+    fn cache(nf_extra: usize) -> ReflectionCache {
+        let ground = GroundEffect {
+            surface: Surface::DelanyBazley {
+                flow_resistance_kg_s_m3: 149_975.0,
+            },
+            incoherence: 0.01,
+            subbands: 5,
+            air_density_kg_m3: 1.184,
+        };
+        let mut freqs: Vec<f64> = (17..=40)
+            .flat_map(|n| {
+                let f = 10f64.powf(n as f64 / 10.0);
+                (-2..=2).map(move |h| f * 10f64.powf(h as f64 / 50.0))
+            })
+            .collect();
+        freqs.extend((0..nf_extra).map(|i| 12_000.0 + 100.0 * i as f64));
+        ReflectionCache::new(&ground, 346.1, &freqs)
+    }
+
+    /// The lane form (AVX2 where the CPU has it, and the baseline one) has
+    /// the bits of `wide`'s f64x4 form, over geometries from grazing to
+    /// overhead and near to far, and with subbands left over after the
+    /// groups of four.
+    #[test]
+    fn lanes_have_the_bits_of_wide() {
+        for extra in [0, 3] {
+            let c = cache(extra);
+            let eps = c.ground.epsilon();
+            let mut checked = 0;
+            for r in [3.0, 40.0, 310.0, 1500.0, 9000.0, 30_000.0] {
+                for el in [-0.01, 0.0, 0.3, 2.0, 12.0, 45.0, 89.0] {
+                    let Ok(geo) =
+                        reflection_geometry_from_elevation(r, f64::to_radians(el), 1.2192)
+                    else {
+                        continue;
+                    };
+                    let Some(cell) = c.locate(&geo) else {
+                        continue;
+                    };
+                    let mut want = vec![0.0; c.wavenumbers.len()];
+                    c.factors_in_wide(&cell, eps, &mut want);
+                    let mut got = Vec::new();
+                    c.factors_in(&cell, eps, &mut got);
+                    let mut base = vec![0.0; want.len()];
+                    assert!(c.factors_lanes(&cell, eps, &mut base));
+                    for j in 0..want.len() {
+                        assert_eq!(got[j].to_bits(), want[j].to_bits(), "r {r} el {el} j {j}");
+                        assert_eq!(base[j].to_bits(), want[j].to_bits(), "r {r} el {el} j {j}");
+                    }
+                    checked += 1;
+                }
+            }
+            assert!(checked > 20, "{checked}");
+        }
+    }
+
+    /// A phase too large for the lane sine falls back to `wide` whole.
+    #[test]
+    fn huge_phase_falls_back() {
+        let c = cache(0);
+        let geo = reflection_geometry_from_elevation(1500.0, 0.2, 1.2192).unwrap();
+        let mut cell = c.locate(&geo).unwrap();
+        for dr in [1e16, f64::NAN, f64::INFINITY] {
+            cell.k_dr_per_k = dr;
+            let mut base = vec![0.0; c.wavenumbers.len()];
+            assert!(!c.factors_lanes(&cell, c.ground.epsilon(), &mut base));
+            let (mut want, mut got) = (base.clone(), Vec::new());
+            c.factors_in_wide(&cell, c.ground.epsilon(), &mut want);
+            c.factors_in(&cell, c.ground.epsilon(), &mut got);
+            assert_eq!(
+                got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                want.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
         }
     }
 }
