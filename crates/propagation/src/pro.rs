@@ -159,6 +159,63 @@ fn powi(mut x: f64, n: i32) -> f64 {
 /// Subband split of a band spectrum (eqs 5–12, NOTES 5.1): returns
 /// ⟨p²⟩ per subband, band-major, N_b per band.
 pub fn split_subbands(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    /// Powers kept on the stack up to this m = (N_b − 1)/2.
+    const M_MAX: usize = 16;
+    let k = msp.len();
+    out.clear();
+    if nb == 1 {
+        out.extend_from_slice(msp);
+        return;
+    }
+    out.resize(k * nb, 0.0);
+    let m = (nb as i32 - 1) / 2;
+    if m as usize > M_MAX {
+        return split_subbands_powi(msp, nb, out);
+    }
+    let nbf = nb as f64;
+    let slope = |a: f64, b: f64| if a > 0.0 && b > 0.0 { b / a } else { 1.0 };
+    let roots: Vec<f64> = msp
+        .windows(2)
+        .map(|w| slope(w[0], w[1]).powf(1.0 / nbf))
+        .collect();
+    let (mut pu, mut pv) = ([0.0; M_MAX], [0.0; M_MAX]);
+    for (i, o) in out.chunks_exact_mut(nb).enumerate() {
+        let p = msp[i];
+        if p <= 0.0 {
+            continue; // a band with no energy stays zero
+        }
+        // u^((h−m−1)/N_b) = (u^(1/N_b))^(h−m−1): one root per slope (each
+        // shared by the two bands it joins), then each integer power once
+        // (the inner loop of every footprint).
+        let (ur, vr) = if k == 1 {
+            (1.0, 1.0)
+        } else {
+            let u = if i > 0 { roots[i - 1] } else { roots[0] };
+            let v = if i + 1 < k { roots[i] } else { roots[k - 2] };
+            (u, v)
+        };
+        let mut a = 1.0;
+        for h in 1..=m {
+            let (x, y) = (powi(ur, h - m - 1), powi(vr, h));
+            pu[(h - 1) as usize] = x;
+            pv[(h - 1) as usize] = y;
+            a += x + y;
+        }
+        let q = p / a;
+        let mu = m as usize;
+        for (o, x) in o[..mu].iter_mut().zip(&pu) {
+            *o = q * x;
+        }
+        o[mu] = q;
+        for (o, y) in o[mu + 1..].iter_mut().zip(&pv) {
+            *o = q * y;
+        }
+    }
+}
+
+/// [`split_subbands`] computing every power where it is used (the form
+/// before, for N_b beyond the stack arrays; the tests' reference).
+fn split_subbands_powi(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     out.clear();
     let k = msp.len();
     let m = (nb as i32 - 1) / 2;
@@ -487,6 +544,7 @@ pub fn received_spectra_shielded(
         _ => Vec::new(),
     };
     let (mut ln_alpha, mut g_cached, mut att) = (Vec::new(), Vec::new(), Vec::new());
+    let mut obs_memo: Option<(f64, atmosphere::AmbientState)> = None;
     for p in points {
         total.iter_mut().for_each(|x| *x = 0.0);
         for t in sources {
@@ -508,7 +566,15 @@ pub fn received_spectra_shielded(
         let h = p.observer_height_m;
         let gamma = p.elevation_deg.to_radians();
         let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
-        let obs = atm.at_altitude(ground_alt + h);
+                                                  // An observer's points share its height: its state is looked up once.
+        let obs = match obs_memo {
+            Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
+            _ => {
+                let st = atm.at_altitude(ground_alt + h);
+                obs_memo = Some((h, st));
+                st
+            }
+        };
         let src = atm.at_altitude(ground_alt + z_s);
         // Eq (2): spreading and impedance.
         let spread =
@@ -710,6 +776,30 @@ mod tests {
         for x in [0.3, 1.0471285480508996, 2.5, 1e-3, 7.0, 0.999] {
             for n in -4..=4 {
                 assert_eq!(powi(x, n).to_bits(), x.powi(n).to_bits(), "{x}^{n}");
+            }
+        }
+    }
+
+    /// The powers computed once per band give the bits of computing each
+    /// where it is used (the form before), zero and single bands included.
+    #[test]
+    fn split_has_the_bits_of_the_power_per_subband_form() {
+        let spectra: Vec<Vec<f64>> = vec![
+            vec![],
+            vec![3.0],
+            vec![0.0],
+            (0..24)
+                .map(|i| (1e-3 + (i as f64 * 0.618_033_988_749_895).fract()) * 10f64.powi(i % 7))
+                .collect(),
+            vec![1.0, 4.0, 2.0, 0.0, 3.0, 0.0, 0.0, 5e-9, 7e4],
+        ];
+        for msp in &spectra {
+            for nb in [1, 3, 5, 7, 9, 35] {
+                let (mut a, mut b) = (vec![9.0], vec![9.0]);
+                split_subbands(msp, nb, &mut a);
+                split_subbands_powi(msp, nb, &mut b);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a), bits(&b), "{msp:?}, N_b = {nb}");
             }
         }
     }
