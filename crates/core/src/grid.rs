@@ -111,12 +111,21 @@ pub fn bracket_by<T>(items: &[T], key: impl Fn(&T) -> f64, x: f64) -> (usize, f6
     if n < 2 || x <= key(&items[0]) {
         return (0, 0.0);
     }
-    if x >= key(&items[n - 1]) {
+    let (first, last) = (key(&items[0]), key(&items[n - 1]));
+    if x >= last {
         return (n - 2, 1.0);
     }
-    // First index with key > x.
-    let hi = items.partition_point(|a| key(a) <= x);
-    let i = hi - 1;
+    // Where x would be on an evenly spaced axis (most axes here are:
+    // altitudes, times, angles), checked against its nodes: the interval the
+    // search finds (the only i with key(i) ≤ x < key(i+1)), without the
+    // search unless the guess misses.
+    let g = ((x - first) / (last - first) * (n - 1) as f64) as usize;
+    let i = if g + 1 < n && key(&items[g]) <= x && x < key(&items[g + 1]) {
+        g
+    } else {
+        // The last index with key ≤ x.
+        items.partition_point(|a| key(a) <= x) - 1
+    };
     let (a, b) = (key(&items[i]), key(&items[i + 1]));
     let w = (x - a) / (b - a);
     (i, w)
@@ -411,6 +420,35 @@ impl AlongLast<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The evenly-spaced guess finds the interval of the search alone, on
+    /// even, uneven and repeated-node axes and at the nodes themselves.
+    #[test]
+    fn bracket_guess_is_the_search() {
+        let search = |axis: &[f64], x: f64| {
+            let i = axis.partition_point(|a| *a <= x) - 1;
+            (i, (x - axis[i]) / (axis[i + 1] - axis[i]))
+        };
+        let axes: Vec<Vec<f64>> = vec![
+            (0..301).map(|i| 10.0 * i as f64).collect(),
+            (0..50).map(|i| 0.1 * i as f64).collect(),
+            (0..40).map(|i| (i as f64).powi(3)).collect(),
+            vec![0.0, 1.0, 1.0, 1.0, 2.0, 9.0],
+            vec![-5.0, 7.0],
+        ];
+        for axis in &axes {
+            let (lo, hi) = (axis[0], axis[axis.len() - 1]);
+            let mut xs: Vec<f64> = (1..2000)
+                .map(|k| lo + (hi - lo) * k as f64 / 2000.0)
+                .collect();
+            xs.extend(axis.iter().copied().filter(|x| *x > lo && *x < hi));
+            for x in xs {
+                let (i, w) = bracket(axis, x);
+                let (j, v) = search(axis, x);
+                assert_eq!((i, w.to_bits()), (j, v.to_bits()), "{x} on {axis:?}");
+            }
+        }
+    }
 
     #[test]
     fn bracket_near_is_bracket_whatever_the_hint() {
