@@ -21,6 +21,7 @@ pub mod schema;
 pub mod table;
 pub mod units;
 pub mod value;
+pub mod vmath;
 
 pub use error::{Error, ErrorKind, Result};
 pub use flight_path::FlightPath;

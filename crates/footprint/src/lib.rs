@@ -51,9 +51,20 @@
 //! - **Ground effect and absorption kernels.** With `ground_method =
 //!   "cache"` (the default here) the reflection coefficient is
 //!   interpolated from `propagation::ground_cache`, and the exponentials,
-//!   sines and cosines of eqs (14) and (18) are evaluated four subbands at a
-//!   time by `wide`'s polynomials (`propagation::vmath`, within a few ulp of
-//!   libm).
+//!   sines and cosines of eqs (14) and (18) are `wide`'s polynomials
+//!   (`anopp_core::vmath`, within a few ulp of libm), in loops LLVM
+//!   vectorises: 4 subbands at a time where the CPU has AVX2 (chosen at run
+//!   time), 2 otherwise, with the same bits on both.
+//! - **Levels and subband roots (issue 17).** With `ground_method =
+//!   "cache"` the band SPL (10 log10), the powers of ten of L_A and of the
+//!   noy (eq 5 of 6.1) and the subband split's N_b-th roots of the band
+//!   slopes (eqs 5–12 of 5.1) are computed by the same vectorisable
+//!   logarithm and exponential instead of libm's `log10` and `pow`
+//!   (`PreparedBands::pnlt_and_la_fast`, `split_subbands_fast`): on the
+//!   81 × 41 example EPNL, SEL, L_Amax and PNLTM differ from libm's by at
+//!   most 4.3e-14 dB (mean 1e-14), the airport day's exposure levels by
+//!   3e-14 dB. With `write_spectra` the levels are libm's (the spectra
+//!   written are PRO's).
 //!
 //! Measured on `decks/examples/stca_footprint.toml` (81 × 41 observers)
 //! against `tail_stride = 1, ground_method = "direct"` (every time, eq 18
@@ -278,6 +289,66 @@ fn tail_level(t: &[f64], la: &[f64], coarse: &[usize], j: usize, x: f64) -> Opti
     Some(sum)
 }
 
+/// PNLT and L_A of a received band spectrum (Pa²) by the vectorisable
+/// logarithm and exponentials (`anopp_core::vmath`, within an ulp or two
+/// of libm): the levels of [`levels::PreparedBands::pnlt_and_la`] on SPL
+/// floored at `SPL_FLOOR_DB`, to about 1e-13 dB. 4 lanes wide where the CPU
+/// has AVX2.
+fn levels_fast(
+    bands: &levels::PreparedBands,
+    spec: &[f64],
+    spl: &mut [f64],
+    tone: levels::ToneMethod,
+) -> std::result::Result<(f64, f64), levels::LevelsError> {
+    #[cfg(target_arch = "x86_64")]
+    if anopp_core::vmath::avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { levels_fast_avx2(bands, spec, spl, tone) };
+    }
+    levels_fast_lanes(bands, spec, spl, tone)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn levels_fast_avx2(
+    bands: &levels::PreparedBands,
+    spec: &[f64],
+    spl: &mut [f64],
+    tone: levels::ToneMethod,
+) -> std::result::Result<(f64, f64), levels::LevelsError> {
+    levels_fast_lanes(bands, spec, spl, tone)
+}
+
+#[inline(always)]
+fn levels_fast_lanes(
+    bands: &levels::PreparedBands,
+    spec: &[f64],
+    spl: &mut [f64],
+    tone: levels::ToneMethod,
+) -> std::result::Result<(f64, f64), levels::LevelsError> {
+    use propagation::pro::SPL_FLOOR_DB;
+    // 10 log10 x = (10 / ln 10) ln x.
+    const DB: f64 = 10.0 / std::f64::consts::LN_10;
+    let floor = 10f64.powf(SPL_FLOOR_DB / 10.0);
+    let inv_ref2 = 1.0 / (anopp_core::constants::P_REF * anopp_core::constants::P_REF);
+    for (l, ms) in spl.iter_mut().zip(spec) {
+        let x = ms * inv_ref2;
+        // As the exact form: the floor for no energy (and NaN), +∞ kept
+        // for the levels' check to refuse.
+        let v = (DB * anopp_core::vmath::ln_lane(x.clamp(floor, f64::MAX))).max(SPL_FLOOR_DB);
+        *l = if x > floor {
+            if x <= f64::MAX {
+                v
+            } else {
+                x
+            }
+        } else {
+            SPL_FLOOR_DB
+        };
+    }
+    bands.pnlt_and_la_fast(spl, tone)
+}
+
 impl Chain<'_> {
     /// PNLT and L_A at the reception times `idx` of `points` (received
     /// spectra as CSV rows into `text` when given).
@@ -313,7 +384,15 @@ impl Chain<'_> {
         let bands = self.bands.bands_hz();
         let p_ref2 = anopp_core::constants::P_REF * anopp_core::constants::P_REF;
         let mut spl = vec![0.0; bands.len()];
+        let fast = self.pro.use_cache && text.is_none();
         for ((&i, pt), spec) in idx.iter().zip(&pts).zip(&spectra) {
+            if fast {
+                let (p_t, l_a) = levels_fast(&self.bands, spec, &mut spl, self.tone)
+                    .map_err(|e| Error::run(format!("observer {}: {e}", o.name)))?;
+                pnlt[i] = p_t;
+                la[i] = l_a;
+                continue;
+            }
             for (l, ms) in spl.iter_mut().zip(spec) {
                 *l = if *ms > 0.0 {
                     (10.0 * (ms / p_ref2).log10()).max(propagation::pro::SPL_FLOOR_DB)

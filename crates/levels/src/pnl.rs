@@ -117,17 +117,23 @@ pub fn noy(nominal_band_hz: f64, spl_db: f64) -> Option<f64> {
 }
 
 pub(crate) fn noy_k(k: usize, spl: f64) -> f64 {
+    noy_with(k, spl, |x| 10f64.powf(x))
+}
+
+/// Eq (5) with 10^x given: `powf`, or the vectorisable exponential.
+#[inline(always)]
+fn noy_with(k: usize, spl: f64, pow10: impl Fn(f64) -> f64) -> f64 {
     let [a1, b1, a2, b2, a3, b3, a4, b5, a5] = TABLE_III[k];
     if spl < a1 {
         0.0
     } else if spl < a2 {
-        0.1 * 10f64.powf(b1 * (spl - a1))
+        0.1 * pow10(b1 * (spl - a1))
     } else if spl < a3 {
-        0.3 * 10f64.powf(b2 * (spl - a2))
+        0.3 * pow10(b2 * (spl - a2))
     } else if spl < a4 {
-        10f64.powf(b3 * (spl - a3))
+        pow10(b3 * (spl - a3))
     } else {
-        10f64.powf(b5 * (spl - a5))
+        pow10(b5 * (spl - a5))
     }
 }
 
@@ -135,14 +141,59 @@ pub(crate) fn noy_k(k: usize, spl: f64) -> f64 {
 /// order of [`crate::NOY_BANDS_HZ`] (eqs 5-7). −∞ is a band with no energy.
 /// N_t = 0 gives 0 PNdB (module docs). NaN in any band gives NaN.
 pub fn pnl(spl24: &[f64; 24]) -> f64 {
+    pnl_with(spl24, noy_k)
+}
+
+/// [`pnl`] with the noy's powers of ten by the vectorisable exponential
+/// (`anopp_core::vmath::exp_lane`, within a few ulp of `powf`): the
+/// footprint's fast path.
+#[inline(always)]
+pub fn pnl_fast(spl24: &[f64; 24]) -> f64 {
+    use anopp_core::vmath::exp_lane;
     if spl24.iter().any(|l| l.is_nan()) {
         return f64::NAN;
     }
-    let n: Vec<f64> = spl24
-        .iter()
-        .enumerate()
-        .map(|(k, &l)| noy_k(k, l))
-        .collect();
+    // Eq (5)'s factor and power of ten per band, then the 24 exponentials
+    // in one loop (vectorised).
+    let (mut pre, mut arg) = ([0.0; 24], [0.0; 24]);
+    for (k, &l) in spl24.iter().enumerate() {
+        let [a1, b1, a2, b2, a3, b3, a4, b5, a5] = TABLE_III[k];
+        let (p, x) = if l < a1 {
+            (0.0, 0.0)
+        } else if l < a2 {
+            (0.1, b1 * (l - a1))
+        } else if l < a3 {
+            (0.3, b2 * (l - a2))
+        } else if l < a4 {
+            (1.0, b3 * (l - a3))
+        } else {
+            (1.0, b5 * (l - a5))
+        };
+        pre[k] = p;
+        arg[k] = std::f64::consts::LN_10 * x;
+    }
+    let mut n = [0.0; 24];
+    for k in 0..24 {
+        n[k] = pre[k] * exp_lane(arg[k]);
+    }
+    pnl_of_noys(&n)
+}
+
+#[inline(always)]
+fn pnl_with(spl24: &[f64; 24], noy: impl Fn(usize, f64) -> f64) -> f64 {
+    if spl24.iter().any(|l| l.is_nan()) {
+        return f64::NAN;
+    }
+    let mut n = [0.0; 24];
+    for (k, (n, &l)) in n.iter_mut().zip(spl24).enumerate() {
+        *n = noy(k, l);
+    }
+    pnl_of_noys(&n)
+}
+
+/// Eqs (6)-(7).
+#[inline(always)]
+fn pnl_of_noys(n: &[f64; 24]) -> f64 {
     let nmax = n.iter().cloned().fold(0.0, f64::max);
     let sum: f64 = n.iter().sum();
     let nt = nmax + 0.15 * (sum - nmax);

@@ -154,6 +154,62 @@ impl PreparedBands {
         Ok((pnl + tone.correction_db, la))
     }
 
+    /// [`PreparedBands::pnlt_and_la`] with the powers of ten (A-weighted
+    /// energies, noy) by the vectorisable exponential
+    /// (`anopp_core::vmath::exp_lane`, within a few ulp of libm's) instead
+    /// of `powf`: the same levels to about 1e-13 dB, not the same bits. The
+    /// footprint's fast path (FPT with `ground_method = "cache"`). Inlined
+    /// always, so that a caller's AVX2 copy vectorises it 4 lanes wide.
+    #[inline(always)]
+    pub fn pnlt_and_la_fast(
+        &self,
+        spl_db: &[f64],
+        method: ToneMethod,
+    ) -> Result<(f64, f64), LevelsError> {
+        check_levels(self.bands_hz.len(), spl_db)?;
+        use anopp_core::vmath::exp_lane;
+        // 10^(x/10) = e^(x ln10/10), the arguments gathered first so that
+        // the exponentials run in one loop (vectorised).
+        const K: f64 = std::f64::consts::LN_10 / 10.0;
+        let mut spl24 = [f64::NEG_INFINITY; 24];
+        let mut arg = [0.0; 64];
+        let mut na = 0;
+        let mut ea = 0.0;
+        for ((w, k), &l) in self.weights.iter().zip(&self.noy).zip(spl_db) {
+            if let Some((a, _)) = w {
+                if na == arg.len() {
+                    ea += arg.iter().map(|x| exp_lane(*x)).sum::<f64>();
+                    na = 0;
+                }
+                arg[na] = K * (l + a);
+                na += 1;
+            }
+            if let Some(k) = k {
+                spl24[*k] = l;
+            }
+        }
+        for x in &mut arg[..na] {
+            *x = exp_lane(*x);
+        }
+        ea += arg[..na].iter().sum::<f64>();
+        let pnl_pndb = crate::pnl::pnl_fast(&spl24);
+        let tone = tone_correction(&self.tone_levels(&spl24), method);
+        Ok((pnl_pndb + tone.correction_db, 10.0 * ea.log10()))
+    }
+
+    /// The tone procedure's levels: a spectrum given over part of the 24
+    /// bands (manual Table IV runs from 80 Hz) is extended at its ends by
+    /// repeating its end bands, for the tone procedure only: an absent band
+    /// is no tone, and a 0 dB floor there would make the edge look like one.
+    fn tone_levels(&self, spl24: &[f64; 24]) -> [f64; 24] {
+        let mut tone_spl = *spl24;
+        if let Some((lo, hi)) = self.present {
+            tone_spl[..lo].fill(spl24[lo]);
+            tone_spl[hi + 1..].fill(spl24[hi]);
+        }
+        tone_spl
+    }
+
     fn core(
         &self,
         spl_db: &[f64],
@@ -176,16 +232,7 @@ impl PreparedBands {
             }
         }
         let pnl_pndb = pnl(&spl24);
-        // A spectrum given over part of the 24 bands (manual Table IV runs from
-        // 80 Hz) is extended at its ends by repeating its end bands, for the
-        // tone procedure only: an absent band is no tone, and a 0 dB floor
-        // there would make the edge look like one.
-        let mut tone_spl = spl24;
-        if let Some((lo, hi)) = self.present {
-            tone_spl[..lo].fill(spl24[lo]);
-            tone_spl[hi + 1..].fill(spl24[hi]);
-        }
-        let tone = tone_correction(&tone_spl, method);
+        let tone = tone_correction(&self.tone_levels(&spl24), method);
         Ok((10.0 * ea.log10(), pnl_pndb, tone, 10.0 * ed.log10()))
     }
 }

@@ -80,7 +80,11 @@
 //!    ρ and c at the observer; G of eq (18) per subband, evaluated directly
 //!    (default) or interpolated in the GRA table where the point lies
 //!    inside the table's ranges, directly outside them (holding the edge
-//!    values there put STCA EPNL 0.2–0.5 EPNdB off).
+//!    values there put STCA EPNL 0.2–0.5 EPNdB off). `ground_method =
+//!    "cache"` (the footprint's fast path) interpolates the reflection
+//!    coefficient (`ground_cache`) and takes the exponentials of eqs (14),
+//!    (18) and the subband roots of step 3 from `crate::vmath` (within an
+//!    ulp or two of libm, vectorised; FPT's docs give the effect).
 //! 6. Subbands recombined, eq (22).
 //!
 //! SPL out: 10 log10(⟨p²⟩/p_ref²) with p_ref = 20 µPa, which is the
@@ -159,6 +163,48 @@ fn powi(mut x: f64, n: i32) -> f64 {
 /// Subband split of a band spectrum (eqs 5–12, NOTES 5.1): returns
 /// ⟨p²⟩ per subband, band-major, N_b per band.
 pub fn split_subbands(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    split_with::<false>(msp, nb, out)
+}
+
+/// [`split_subbands`] with the slopes' N_b-th roots as e^(ln(s)/N_b) by the
+/// vectorisable logarithm and exponential (`crate::vmath`, within an ulp or
+/// two of `powf`): the footprint's fast path (`ground_method = "cache"`),
+/// the same subbands to about 1e-15 relative, not the same bits.
+pub fn split_subbands_fast(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::vmath::avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { split_fast_avx2(msp, nb, out) };
+    }
+    split_with::<true>(msp, nb, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn split_fast_avx2(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    split_with::<true>(msp, nb, out)
+}
+
+/// s^inv as e^(inv ln s) for each slope, in one loop (vectorised); slopes
+/// beyond 1e±300 by powf.
+#[inline(always)]
+fn fast_root(slopes: &[f64], inv: f64) -> Vec<f64> {
+    const RANGE: (f64, f64) = (1e-300, 1e300);
+    let mut r = slopes.to_vec();
+    for x in r.iter_mut() {
+        *x = crate::vmath::exp_lane(inv * crate::vmath::ln_lane(x.clamp(RANGE.0, RANGE.1)));
+    }
+    for (x, s) in r.iter_mut().zip(slopes) {
+        if !(RANGE.0..=RANGE.1).contains(s) {
+            *x = s.powf(inv);
+        }
+    }
+    r
+}
+
+/// The split; `FAST` takes the roots by [`fast_root`].
+#[inline(always)]
+fn split_with<const FAST: bool>(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     /// Powers kept on the stack up to this m = (N_b − 1)/2.
     const M_MAX: usize = 16;
     let k = msp.len();
@@ -174,10 +220,14 @@ pub fn split_subbands(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     }
     let nbf = nb as f64;
     let slope = |a: f64, b: f64| if a > 0.0 && b > 0.0 { b / a } else { 1.0 };
-    let roots: Vec<f64> = msp
-        .windows(2)
-        .map(|w| slope(w[0], w[1]).powf(1.0 / nbf))
-        .collect();
+    let roots: Vec<f64> = if FAST {
+        let slopes: Vec<f64> = msp.windows(2).map(|w| slope(w[0], w[1])).collect();
+        fast_root(&slopes, 1.0 / nbf)
+    } else {
+        msp.windows(2)
+            .map(|w| slope(w[0], w[1]).powf(1.0 / nbf))
+            .collect()
+    };
     let (mut pu, mut pv) = ([0.0; M_MAX], [0.0; M_MAX]);
     for (i, o) in out.chunks_exact_mut(nb).enumerate() {
         let p = msp[i];
@@ -590,7 +640,11 @@ pub fn received_spectra_shielded(
             out.push(total.clone());
             continue;
         }
-        split_subbands(&total, nb, &mut sub);
+        if s.use_cache {
+            split_subbands_fast(&total, nb, &mut sub);
+        } else {
+            split_subbands(&total, nb, &mut sub);
+        }
         if s.effects.absorption {
             let abs = absorption.ok_or_else(|| {
                 Error::input("PRO: absorption is on but no absorption table is bound")
@@ -800,6 +854,24 @@ mod tests {
                 split_subbands_powi(msp, nb, &mut b);
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&a), bits(&b), "{msp:?}, N_b = {nb}");
+            }
+        }
+    }
+
+    /// The fast roots give the subbands to rounding (relative 1e-14).
+    #[test]
+    fn fast_split_is_the_split_to_rounding() {
+        let msp: Vec<f64> = (0..24)
+            .map(|i| (1e-3 + (i as f64 * 0.618_033_988_749_895).fract()) * 10f64.powi(i % 7 - 3))
+            .chain([0.0, 3.0, 1e-30, 7.0])
+            .collect();
+        for nb in [1, 3, 5, 9] {
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            split_subbands(&msp, nb, &mut a);
+            split_subbands_fast(&msp, nb, &mut b);
+            assert_eq!(a.len(), b.len());
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-14 * x.abs(), "{x} vs {y}, N_b = {nb}");
             }
         }
     }
