@@ -218,6 +218,39 @@ fn footprint_bytes_do_not_depend_on_the_thread_count() {
     assert!(outs.windows(2).all(|w| w[0] == w[1]));
 }
 
+/// The AVX2 forms of the fast path (chosen at run time) and the baseline
+/// ones give the same bytes, so the outputs do not depend on the CPU.
+#[test]
+fn footprint_bytes_do_not_depend_on_avx2() {
+    let mut outs = Vec::new();
+    for no_avx2 in [false, true] {
+        let (deck, out) = deck(&format!("fp-avx2-{no_avx2}"), EXAMPLE_GRID, "");
+        let mut cmd = std::process::Command::new(bin());
+        cmd.args([
+            "run",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .current_dir(root());
+        if no_avx2 {
+            cmd.env("ANOPP_NO_AVX2", "1");
+        } else {
+            cmd.env_remove("ANOPP_NO_AVX2");
+        }
+        let o = cmd.output().expect("run anopp");
+        assert!(o.status.success(), "{}", stderr(&o));
+        let names = files(&out);
+        let bytes: Vec<Vec<u8>> = names
+            .iter()
+            .filter(|n| !n.ends_with(".toml"))
+            .map(|n| std::fs::read(out.join(n)).unwrap())
+            .collect();
+        outs.push((names, bytes));
+    }
+    assert!(outs[0] == outs[1]);
+}
+
 #[test]
 fn bad_footprint_requests_are_input_errors() {
     let (deck, out) = deck(

@@ -16,17 +16,19 @@
 // The polynomial constants are `wide`'s, digit for digit.
 #![allow(clippy::excessive_precision)]
 
-/// Whether the AVX2 forms may run (detected once; std caches it).
+/// Whether the AVX2 forms may run: the CPU has AVX2 and the environment
+/// variable `ANOPP_NO_AVX2` is not set (which runs the baseline forms, to
+/// check that both give the same bytes: tests/footprint.rs). Detected once.
 #[inline]
 pub fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        let cpu = std::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let cpu = false;
+        cpu && std::env::var_os("ANOPP_NO_AVX2").is_none()
+    })
 }
 
 const SIGN: u64 = 1 << 63;

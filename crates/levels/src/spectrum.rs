@@ -236,3 +236,41 @@ impl PreparedBands {
         Ok((10.0 * ea.log10(), pnl_pndb, tone, 10.0 * ed.log10()))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast path's PNLT and L_A are libm's to 1e-12 dB over spectra
+    /// from quiet to loud, with floored bands, tones and a partial band set.
+    #[test]
+    fn fast_levels_are_the_levels_to_rounding() {
+        let all: Vec<f64> = crate::NOY_BANDS_HZ.to_vec();
+        let part: Vec<f64> = all[2..20].to_vec();
+        for bands in [&all, &part] {
+            let prep = PreparedBands::new(bands).unwrap();
+            for s in 0..400 {
+                let spl: Vec<f64> = (0..bands.len())
+                    .map(|i| {
+                        let u = ((s * 31 + i * 7) as f64 * 0.618_033_988_749_895).fract();
+                        let l = -20.0 + 1.5 * s as f64 / 4.0 + 25.0 * u - 0.8 * i as f64;
+                        if (s + i) % 17 == 0 {
+                            -100.0
+                        } else {
+                            l
+                        }
+                    })
+                    .collect();
+                for method in [ToneMethod::default(), ToneMethod::Anopp1982] {
+                    let (p, a) = prep.pnlt_and_la(&spl, method).unwrap();
+                    let (pf, af) = prep.pnlt_and_la_fast(&spl, method).unwrap();
+                    assert!((p - pf).abs() < 1e-12, "PNLT {p} vs {pf}");
+                    assert!((a - af).abs() < 1e-12, "L_A {a} vs {af}");
+                }
+            }
+            let mut bad = vec![50.0; bands.len()];
+            bad[3] = f64::NAN;
+            assert!(prep.pnlt_and_la_fast(&bad, ToneMethod::default()).is_err());
+        }
+    }
+}
