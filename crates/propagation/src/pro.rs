@@ -185,21 +185,24 @@ unsafe fn split_fast_avx2(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     split_with::<true>(msp, nb, out)
 }
 
-/// s^inv as e^(inv ln s) for each slope, in one loop (vectorised); slopes
-/// beyond 1e±300 by powf.
+/// Each slope s (> 0, never NaN) to s^inv as e^(inv ln s), in one loop
+/// (vectorised); slopes beyond 1e±300 by powf.
 #[inline(always)]
-fn fast_root(slopes: &[f64], inv: f64) -> Vec<f64> {
+fn fast_root(slopes: &mut [f64], inv: f64) {
     const RANGE: (f64, f64) = (1e-300, 1e300);
-    let mut r = slopes.to_vec();
-    for x in r.iter_mut() {
-        *x = crate::vmath::exp_lane(inv * crate::vmath::ln_lane(x.clamp(RANGE.0, RANGE.1)));
+    for x in slopes.iter_mut() {
+        let s = *x;
+        let r = crate::vmath::exp_lane(inv * crate::vmath::ln_lane(s.clamp(RANGE.0, RANGE.1)));
+        // −s marks a slope for powf.
+        *x = if (RANGE.0..=RANGE.1).contains(&s) {
+            r
+        } else {
+            -s
+        };
     }
-    for (x, s) in r.iter_mut().zip(slopes) {
-        if !(RANGE.0..=RANGE.1).contains(s) {
-            *x = s.powf(inv);
-        }
+    for x in slopes.iter_mut().filter(|x| **x < 0.0) {
+        *x = (-*x).powf(inv);
     }
-    r
 }
 
 /// The split; `FAST` takes the roots by [`fast_root`].
@@ -220,14 +223,25 @@ fn split_with<const FAST: bool>(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     }
     let nbf = nb as f64;
     let slope = |a: f64, b: f64| if a > 0.0 && b > 0.0 { b / a } else { 1.0 };
-    let roots: Vec<f64> = if FAST {
-        let slopes: Vec<f64> = msp.windows(2).map(|w| slope(w[0], w[1])).collect();
-        fast_root(&slopes, 1.0 / nbf)
+    // The roots on the stack for up to 65 bands.
+    let (mut stack, mut heap) = ([0.0; 64], Vec::new());
+    let roots: &mut [f64] = if k > 65 {
+        heap.resize(k - 1, 0.0);
+        &mut heap
     } else {
-        msp.windows(2)
-            .map(|w| slope(w[0], w[1]).powf(1.0 / nbf))
-            .collect()
+        &mut stack[..k.saturating_sub(1)]
     };
+    for (r, w) in roots.iter_mut().zip(msp.windows(2)) {
+        *r = slope(w[0], w[1]);
+    }
+    if FAST {
+        fast_root(roots, 1.0 / nbf);
+    } else {
+        for r in roots.iter_mut() {
+            *r = r.powf(1.0 / nbf);
+        }
+    }
+    let roots = &*roots;
     let (mut pu, mut pv) = ([0.0; M_MAX], [0.0; M_MAX]);
     for (i, o) in out.chunks_exact_mut(nb).enumerate() {
         let p = msp[i];
@@ -858,12 +872,15 @@ mod tests {
         }
     }
 
-    /// The fast roots give the subbands to rounding (relative 1e-14).
+    /// The fast roots give the subbands to rounding: relative 1e-13 with
+    /// slopes up to 1e155 (e^(ln s / N_b) carries the rounding of ln s;
+    /// neighbouring bands of a real spectrum are within 1e±10), powf for
+    /// slopes beyond 1e±300.
     #[test]
     fn fast_split_is_the_split_to_rounding() {
         let msp: Vec<f64> = (0..24)
             .map(|i| (1e-3 + (i as f64 * 0.618_033_988_749_895).fract()) * 10f64.powi(i % 7 - 3))
-            .chain([0.0, 3.0, 1e-30, 7.0])
+            .chain([0.0, 3.0, 1e-30, 7.0, 1e150, 1e-155, 3.0])
             .collect();
         for nb in [1, 3, 5, 9] {
             let (mut a, mut b) = (Vec::new(), Vec::new());
@@ -871,7 +888,7 @@ mod tests {
             split_subbands_fast(&msp, nb, &mut b);
             assert_eq!(a.len(), b.len());
             for (x, y) in a.iter().zip(&b) {
-                assert!((x - y).abs() <= 1e-14 * x.abs(), "{x} vs {y}, N_b = {nb}");
+                assert!((x - y).abs() <= 1e-13 * x.abs(), "{x} vs {y}, N_b = {nb}");
             }
         }
     }
