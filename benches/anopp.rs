@@ -63,8 +63,8 @@ fn stca_aircraft_decks(c: &mut Criterion) {
     g.finish();
 }
 
-/// The 81 × 41 STCA footprint example at 1 and 2 threads (targets: under 10 s at
-/// 2 threads, at least 1.8× from 1 to 2).
+/// The 81 × 41 STCA footprint example at 1 and 2 threads (targets: at most
+/// 1.5 s at 2 threads (issue 17), at least 1.8× from 1 to 2).
 fn footprint(c: &mut Criterion) {
     let out = scratch("footprint");
     let mut g = c.benchmark_group("footprint_81x41");
