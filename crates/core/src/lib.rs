@@ -23,6 +23,7 @@ pub mod source_variables;
 pub mod table;
 pub mod units;
 pub mod value;
+pub mod vmath;
 
 pub use error::{Error, ErrorKind, Result};
 pub use flight_path::{FlightPath, FlightPoint};

@@ -80,7 +80,11 @@
 //!    ρ and c at the observer; G of eq (18) per subband, evaluated directly
 //!    (default) or interpolated in the GRA table where the point lies
 //!    inside the table's ranges, directly outside them (holding the edge
-//!    values there put STCA EPNL 0.2–0.5 EPNdB off).
+//!    values there put STCA EPNL 0.2–0.5 EPNdB off). `ground_method =
+//!    "cache"` (the footprint's fast path) interpolates the reflection
+//!    coefficient (`ground_cache`) and takes the exponentials of eqs (14),
+//!    (18) and the subband roots of step 3 from `crate::vmath` (within an
+//!    ulp or two of libm, vectorised; FPT's docs give the effect).
 //! 6. Subbands recombined, eq (22).
 //!
 //! SPL out: 10 log10(⟨p²⟩/p_ref²) with p_ref = 20 µPa, which is the
@@ -159,6 +163,123 @@ fn powi(mut x: f64, n: i32) -> f64 {
 /// Subband split of a band spectrum (eqs 5–12, NOTES 5.1): returns
 /// ⟨p²⟩ per subband, band-major, N_b per band.
 pub fn split_subbands(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    split_with::<false>(msp, nb, out)
+}
+
+/// [`split_subbands`] with the slopes' N_b-th roots as e^(ln(s)/N_b) by the
+/// vectorisable logarithm and exponential (`crate::vmath`, within an ulp or
+/// two of `powf`): the footprint's fast path (`ground_method = "cache"`),
+/// the same subbands to about 1e-15 relative, not the same bits.
+pub fn split_subbands_fast(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::vmath::avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { split_fast_avx2(msp, nb, out) };
+    }
+    split_with::<true>(msp, nb, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn split_fast_avx2(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    split_with::<true>(msp, nb, out)
+}
+
+/// Each slope s (> 0, never NaN) to s^inv as e^(inv ln s), in one loop
+/// (vectorised); slopes beyond 1e±300 by powf.
+#[inline(always)]
+fn fast_root(slopes: &mut [f64], inv: f64) {
+    const RANGE: (f64, f64) = (1e-300, 1e300);
+    for x in slopes.iter_mut() {
+        let s = *x;
+        let r = crate::vmath::exp_lane(inv * crate::vmath::ln_lane(s.clamp(RANGE.0, RANGE.1)));
+        // −s marks a slope for powf.
+        *x = if (RANGE.0..=RANGE.1).contains(&s) {
+            r
+        } else {
+            -s
+        };
+    }
+    for x in slopes.iter_mut().filter(|x| **x < 0.0) {
+        *x = (-*x).powf(inv);
+    }
+}
+
+/// The split; `FAST` takes the roots by [`fast_root`].
+#[inline(always)]
+fn split_with<const FAST: bool>(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
+    /// Powers kept on the stack up to this m = (N_b − 1)/2.
+    const M_MAX: usize = 16;
+    let k = msp.len();
+    out.clear();
+    if nb == 1 {
+        out.extend_from_slice(msp);
+        return;
+    }
+    out.resize(k * nb, 0.0);
+    let m = (nb as i32 - 1) / 2;
+    if m as usize > M_MAX {
+        return split_subbands_powi(msp, nb, out);
+    }
+    let nbf = nb as f64;
+    let slope = |a: f64, b: f64| if a > 0.0 && b > 0.0 { b / a } else { 1.0 };
+    // The roots on the stack for up to 65 bands.
+    let (mut stack, mut heap) = ([0.0; 64], Vec::new());
+    let roots: &mut [f64] = if k > 65 {
+        heap.resize(k - 1, 0.0);
+        &mut heap
+    } else {
+        &mut stack[..k.saturating_sub(1)]
+    };
+    for (r, w) in roots.iter_mut().zip(msp.windows(2)) {
+        *r = slope(w[0], w[1]);
+    }
+    if FAST {
+        fast_root(roots, 1.0 / nbf);
+    } else {
+        for r in roots.iter_mut() {
+            *r = r.powf(1.0 / nbf);
+        }
+    }
+    let roots = &*roots;
+    let (mut pu, mut pv) = ([0.0; M_MAX], [0.0; M_MAX]);
+    for (i, o) in out.chunks_exact_mut(nb).enumerate() {
+        let p = msp[i];
+        if p <= 0.0 {
+            continue; // a band with no energy stays zero
+        }
+        // u^((h−m−1)/N_b) = (u^(1/N_b))^(h−m−1): one root per slope (each
+        // shared by the two bands it joins), then each integer power once
+        // (the inner loop of every footprint).
+        let (ur, vr) = if k == 1 {
+            (1.0, 1.0)
+        } else {
+            let u = if i > 0 { roots[i - 1] } else { roots[0] };
+            let v = if i + 1 < k { roots[i] } else { roots[k - 2] };
+            (u, v)
+        };
+        let mut a = 1.0;
+        for h in 1..=m {
+            let (x, y) = (powi(ur, h - m - 1), powi(vr, h));
+            pu[(h - 1) as usize] = x;
+            pv[(h - 1) as usize] = y;
+            a += x + y;
+        }
+        let q = p / a;
+        let mu = m as usize;
+        for (o, x) in o[..mu].iter_mut().zip(&pu) {
+            *o = q * x;
+        }
+        o[mu] = q;
+        for (o, y) in o[mu + 1..].iter_mut().zip(&pv) {
+            *o = q * y;
+        }
+    }
+}
+
+/// [`split_subbands`] computing every power where it is used (the form
+/// before, for N_b beyond the stack arrays; the tests' reference).
+fn split_subbands_powi(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
     out.clear();
     let k = msp.len();
     let m = (nb as i32 - 1) / 2;
@@ -487,6 +608,7 @@ pub fn received_spectra_shielded(
         _ => Vec::new(),
     };
     let (mut ln_alpha, mut g_cached, mut att) = (Vec::new(), Vec::new(), Vec::new());
+    let mut obs_memo: Option<(f64, atmosphere::AmbientState)> = None;
     for p in points {
         total.iter_mut().for_each(|x| *x = 0.0);
         for t in sources {
@@ -508,7 +630,15 @@ pub fn received_spectra_shielded(
         let h = p.observer_height_m;
         let gamma = p.elevation_deg.to_radians();
         let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
-        let obs = atm.at_altitude(ground_alt + h);
+                                                  // An observer's points share its height: its state is looked up once.
+        let obs = match obs_memo {
+            Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
+            _ => {
+                let st = atm.at_altitude(ground_alt + h);
+                obs_memo = Some((h, st));
+                st
+            }
+        };
         let src = atm.at_altitude(ground_alt + z_s);
         // Eq (2): spreading and impedance.
         let spread =
@@ -524,7 +654,11 @@ pub fn received_spectra_shielded(
             out.push(total.clone());
             continue;
         }
-        split_subbands(&total, nb, &mut sub);
+        if s.use_cache {
+            split_subbands_fast(&total, nb, &mut sub);
+        } else {
+            split_subbands(&total, nb, &mut sub);
+        }
         if s.effects.absorption {
             let abs = absorption.ok_or_else(|| {
                 Error::input("PRO: absorption is on but no absorption table is bound")
@@ -710,6 +844,51 @@ mod tests {
         for x in [0.3, 1.0471285480508996, 2.5, 1e-3, 7.0, 0.999] {
             for n in -4..=4 {
                 assert_eq!(powi(x, n).to_bits(), x.powi(n).to_bits(), "{x}^{n}");
+            }
+        }
+    }
+
+    /// The powers computed once per band give the bits of computing each
+    /// where it is used (the form before), zero and single bands included.
+    #[test]
+    fn split_has_the_bits_of_the_power_per_subband_form() {
+        let spectra: Vec<Vec<f64>> = vec![
+            vec![],
+            vec![3.0],
+            vec![0.0],
+            (0..24)
+                .map(|i| (1e-3 + (i as f64 * 0.618_033_988_749_895).fract()) * 10f64.powi(i % 7))
+                .collect(),
+            vec![1.0, 4.0, 2.0, 0.0, 3.0, 0.0, 0.0, 5e-9, 7e4],
+        ];
+        for msp in &spectra {
+            for nb in [1, 3, 5, 7, 9, 35] {
+                let (mut a, mut b) = (vec![9.0], vec![9.0]);
+                split_subbands(msp, nb, &mut a);
+                split_subbands_powi(msp, nb, &mut b);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a), bits(&b), "{msp:?}, N_b = {nb}");
+            }
+        }
+    }
+
+    /// The fast roots give the subbands to rounding: relative 1e-13 with
+    /// slopes up to 1e155 (e^(ln s / N_b) carries the rounding of ln s;
+    /// neighbouring bands of a real spectrum are within 1e±10), powf for
+    /// slopes beyond 1e±300.
+    #[test]
+    fn fast_split_is_the_split_to_rounding() {
+        let msp: Vec<f64> = (0..24)
+            .map(|i| (1e-3 + (i as f64 * 0.618_033_988_749_895).fract()) * 10f64.powi(i % 7 - 3))
+            .chain([0.0, 3.0, 1e-30, 7.0, 1e150, 1e-155, 3.0])
+            .collect();
+        for nb in [1, 3, 5, 9] {
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            split_subbands(&msp, nb, &mut a);
+            split_subbands_fast(&msp, nb, &mut b);
+            assert_eq!(a.len(), b.len());
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-13 * x.abs(), "{x} vs {y}, N_b = {nb}");
             }
         }
     }
