@@ -337,7 +337,7 @@ pub struct Effects {
 pub struct AbsorptionTable {
     pub heights_m: Vec<f64>,
     pub bands: Vec<Band>,
-    /// dB/m, [height][band].
+    /// dB/m, `[height][band]`.
     pub avg: Vec<Vec<f64>>,
 }
 
