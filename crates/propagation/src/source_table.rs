@@ -104,7 +104,15 @@ impl<'a> SourceRows<'a> {
 pub fn row_bands(t: &Table, band: &[f64]) -> Result<(Vec<i32>, Vec<Band>)> {
     let mut seen: Vec<(u64, Band)> = Vec::new();
     let mut band_n = Vec::with_capacity(band.len());
+    // Long tables hold a band in runs of rows: the previous row's first.
+    let mut last: Option<(u64, i32)> = None;
     for (i, &b) in band.iter().enumerate() {
+        if let Some((bits, n)) = last {
+            if bits == b.to_bits() {
+                band_n.push(n);
+                continue;
+            }
+        }
         let n = match seen.iter().find(|(bits, _)| *bits == b.to_bits()) {
             Some(&(_, bb)) => bb.n,
             None => {
@@ -119,6 +127,7 @@ pub fn row_bands(t: &Table, band: &[f64]) -> Result<(Vec<i32>, Vec<Band>)> {
                 bb.n
             }
         };
+        last = Some((b.to_bits(), n));
         band_n.push(n);
     }
     let mut bands: Vec<Band> = Vec::new();
@@ -150,22 +159,34 @@ pub struct SourceTable {
 pub(crate) fn unique_sorted(v: &[f64]) -> Vec<f64> {
     // The distinct values kept sorted as they come (a long table has few:
     // its axes), then equal ones merged as a sort and dedup would.
+    // An axis that cycles (θ within a band) finds each value at the slot
+    // after the previous one's (or the first): tried before the search.
     let mut u: Vec<f64> = Vec::new();
     let mut last = None;
+    let mut next = 0;
     for &x in v {
         if last == Some(x.to_bits()) {
             continue;
         }
         last = Some(x.to_bits());
-        if let Err(i) = u.binary_search_by(|a| a.total_cmp(&x)) {
-            if u.len() == 1024 {
-                // Many distinct values: sorting them all is cheaper.
-                let mut all = v.to_vec();
-                all.sort_by(f64::total_cmp);
-                all.dedup();
-                return all;
+        let k = if next == u.len() { 0 } else { next };
+        if u.get(k).is_some_and(|a| a.to_bits() == x.to_bits()) {
+            next = k + 1;
+            continue;
+        }
+        match u.binary_search_by(|a| a.total_cmp(&x)) {
+            Ok(i) => next = i + 1,
+            Err(i) => {
+                if u.len() == 1024 {
+                    // Many distinct values: sorting them all is cheaper.
+                    let mut all = v.to_vec();
+                    all.sort_by(f64::total_cmp);
+                    all.dedup();
+                    return all;
+                }
+                u.insert(i, x);
+                next = i + 1;
             }
-            u.insert(i, x);
         }
     }
     u.dedup();
@@ -221,10 +242,21 @@ impl SourceTable {
         let mut values = vec![f64::NAN; n];
         let b0 = bands[0].n;
         // A row's node on each axis; the previous row's when its value is
-        // the same (long tables repeat values in runs).
+        // the same (long tables repeat values in runs), else the next node
+        // (or the first) when it holds the value (axes cycle), else a search.
         let node = |axis: &[f64], x: f64, last: &mut (u64, usize)| {
             if x.to_bits() != last.0 {
-                *last = (x.to_bits(), node_index(axis, x));
+                let k = if last.1 + 1 < axis.len() {
+                    last.1 + 1
+                } else {
+                    0
+                };
+                let i = if axis[k] == x && (k == 0 || axis[k - 1] < x) {
+                    k
+                } else {
+                    node_index(axis, x)
+                };
+                *last = (x.to_bits(), i);
             }
             last.1
         };

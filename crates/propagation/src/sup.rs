@@ -128,6 +128,23 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
     for (n, g) in &sup.by_band {
         grid_of[(n - b_lo) as usize] = Some(g);
     }
+    // S depends on the row's band and coordinates only: rows that repeat
+    // them (the same band and angles at every source time) reuse it from
+    // the slot of their position in the first time's block (the key
+    // compared in full); a grid value seen on the previous lookup reuses
+    // its conversion.
+    let period = match rows.time {
+        Some(t) => t
+            .iter()
+            .position(|x| x.to_bits() != t[0].to_bits())
+            .unwrap_or(t.len()),
+        None => noise.rows(),
+    }
+    .max(1);
+    // (key, (S, 10 lg S)) per slot.
+    type Slot = Option<([u64; 4], (f64, f64))>;
+    let mut memo: Vec<Slot> = vec![None; period.min(noise.rows())];
+    let mut last_sv: Option<(u64, (f64, f64))> = None;
     let mut out_level = Vec::with_capacity(level.len());
     for r in 0..noise.rows() {
         let n = rows.band_n[r];
@@ -156,11 +173,34 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
             x[d] = phi.map_or(0.0, |p| p[r]);
             d += 1;
         }
-        let sv = grid.at_clamped(&x[..d]);
-        let (s_lin, s_db) = if sup.in_db {
-            (10f64.powf(sv / 10.0), sv)
-        } else {
-            (sv, 10.0 * sv.log10())
+        // The grid's value depends on a time only through its bracket on
+        // the grid's time axis: rows at times with the same bracket (held
+        // before and after the table's times) share it.
+        let (ti, tw) = match time {
+            Some(_) => anopp_core::grid::bracket(&grid.axes[0], x[0]),
+            None => (0, 0.0),
+        };
+        let at = usize::from(time.is_some());
+        let key = [
+            n as u32 as u64 | (ti as u64) << 32,
+            tw.to_bits(),
+            x[at].to_bits(),
+            x[at + 1].to_bits(),
+        ];
+        let slot = &mut memo[r % period];
+        let (s_lin, s_db) = match slot {
+            Some((k, v)) if *k == key => *v,
+            _ => {
+                let sv = grid.at_clamped(&x[..d]);
+                let v = match last_sv {
+                    Some((bits, v)) if bits == sv.to_bits() => v,
+                    _ if sup.in_db => (10f64.powf(sv / 10.0), sv),
+                    _ => (sv, 10.0 * sv.log10()),
+                };
+                last_sv = Some((sv.to_bits(), v));
+                *slot = Some((key, v));
+                v
+            }
         };
         out_level.push(if noise_db {
             if s_lin > 0.0 {
