@@ -718,6 +718,12 @@ pub fn execute(
     for o in done.iter().flatten() {
         staged.extend(o.staged.iter().cloned());
     }
+    // Tables leave the run as they are shown (a source module's levels in
+    // dB): written, plotted, collected by a sweep.
+    let store = store
+        .into_iter()
+        .map(|(name, t)| (name, t.levels_in_db()))
+        .collect();
     Ok(RunResult {
         store,
         warnings,

@@ -289,3 +289,64 @@ fn total_only_deck_gives_the_per_component_total() {
         );
     }
 }
+
+/// Source tables pass between the source modules, SUP and PRO in mean-square
+/// pressure (issue 17: no dB round trip per grid point). The total-only
+/// deck's EPNL and PNLTM against the same propagation of its five source
+/// tables written in dB and LOADed back, the form they had in the run
+/// before: equal within 1e-9 dB (rounding of lg and 10^x only).
+#[test]
+fn source_tables_in_msp_match_their_db_round_trip() {
+    const TABLES: [&str; 5] = [
+        "jet_source_suppressed",
+        "core_source_suppressed",
+        "fan_inlet_source",
+        "fan_discharge_source",
+        "airframe_source",
+    ];
+    let text = deck_text("stca_aircraft_total.toml");
+    let dir = scratch("total_msp_vs_db_decks");
+    let list: Vec<String> = TABLES.iter().map(|t| format!("\"{t}\"")).collect();
+    let a = text.replace(
+        "tables = [\"epnl\"]",
+        &format!("tables = [\"epnl\", {}]", list.join(", ")),
+    );
+    assert_ne!(a, text);
+    let out_a = run_deck(&write_deck(&dir, "a.toml", &a), "total_msp", "2");
+    // The same deck propagating the written (dB) tables instead.
+    let mut loads = String::new();
+    for t in TABLES {
+        let file = out_a.join(format!("{t}.csv"));
+        let head = std::fs::read_to_string(&file).unwrap();
+        assert!(head.lines().next().unwrap().contains("spl_db"), "{t}");
+        loads.push_str(&format!(
+            "[[execute]]\nmodule = \"LOAD\"\nfile = \"{}\"\noutput = \"{t}_db\"\n\n",
+            file.display()
+        ));
+    }
+    let marker = "# ---- propagation";
+    assert!(text.contains(marker));
+    let mut b = text.replace(marker, &format!("{loads}{marker}"));
+    for t in TABLES {
+        b = b
+            .replace(&format!("\"{t}\"]"), &format!("\"{t}_db\"]"))
+            .replace(&format!("\"{t}\","), &format!("\"{t}_db\","))
+            .replace(
+                &format!("source = \"{t}\""),
+                &format!("source = \"{t}_db\""),
+            );
+    }
+    assert!(b.contains("source = \"fan_inlet_source_db\""));
+    assert!(b.contains("\"jet_source_suppressed_db\", \"core_source_suppressed_db\", \"fan_discharge_source_db\", \"airframe_source_db\"]"));
+    let out_b = run_deck(&write_deck(&dir, "b.toml", &b), "total_db", "2");
+    let (ea, eb) = (epnl(&out_a), epnl(&out_b));
+    assert_eq!(ea.len(), 6);
+    assert_eq!(ea.keys().collect::<Vec<_>>(), eb.keys().collect::<Vec<_>>());
+    for (k, v) in &ea {
+        assert!((v - eb[k]).abs() < 1e-9, "{k:?}: {v} against {}", eb[k]);
+    }
+    let pnltm = |out: &Path| column(&out.join("epnl.csv"), "pnltm_tpndb");
+    for (x, y) in pnltm(&out_a).iter().zip(pnltm(&out_b)) {
+        assert!((x - y).abs() < 1e-9, "PNLTM {x} against {y}");
+    }
+}

@@ -731,8 +731,13 @@ pub fn run_standalone(
         unused_outputs: Default::default(),
     };
     module.run(&mut ctx)?;
+    // As a deck run shows them (a source module's levels in dB).
     Ok(Standalone {
-        outputs: ctx.outputs,
+        outputs: ctx
+            .outputs
+            .into_iter()
+            .map(|(n, t)| (n, t.levels_in_db()))
+            .collect(),
         warnings: ctx.warnings,
         notes: ctx.notes,
     })

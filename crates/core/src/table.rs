@@ -94,6 +94,13 @@ pub struct Table {
     pub origin: String,
     /// 1-based file line of each row when read from CSV.
     pub row_lines: Option<Vec<usize>>,
+    /// Set on a source-noise table that modules pass on in mean-square
+    /// pressure (`msp_pa2`) while shown in dB: wherever the table leaves
+    /// the run (written, plotted, returned) its `msp_pa2` column becomes
+    /// `spl_db` = 10 lg(⟨p²⟩/p_ref²), at least this floor (dB), by
+    /// [`Table::levels_in_db`]. Modules reading the table get the exact
+    /// ⟨p²⟩ a source module computed, without a dB round trip.
+    pub shown_in_db: Option<f64>,
 }
 
 impl Table {
@@ -102,7 +109,36 @@ impl Table {
             columns: Vec::new(),
             origin: origin.into(),
             row_lines: None,
+            shown_in_db: None,
         }
+    }
+
+    /// The table as shown outside the run: with [`Table::shown_in_db`]
+    /// set, its `msp_pa2` column as `spl_db` (in place, the same position;
+    /// at or below the floor's ⟨p²⟩ exactly the floor); otherwise unchanged.
+    pub fn levels_in_db(mut self) -> Table {
+        let Some(floor) = self.shown_in_db.take() else {
+            return self;
+        };
+        let p_ref2 = crate::constants::P_REF * crate::constants::P_REF;
+        let floor_msp = floor_msp(floor);
+        for c in &mut self.columns {
+            if c.dim != Dim::MeanSquarePressure || c.quantity != "msp" {
+                continue;
+            }
+            if let ColumnData::Real(v) = &mut c.data {
+                for x in v.iter_mut() {
+                    *x = if *x > floor_msp {
+                        (10.0 * (*x / p_ref2).log10()).max(floor)
+                    } else {
+                        floor
+                    };
+                }
+            }
+            c.quantity = "spl".to_string();
+            c.dim = Dim::Decibel;
+        }
+        self
     }
 
     pub fn with(mut self, column: Column) -> Table {
@@ -298,8 +334,15 @@ impl Table {
                     .map(|(x, _)| *x)
                     .collect()
             }),
+            shown_in_db: self.shown_in_db,
         }
     }
+}
+
+/// The mean-square pressure of a dB floor, p_ref² 10^(floor/10), as a
+/// reader of the floor in dB computes it.
+pub fn floor_msp(floor_db: f64) -> f64 {
+    crate::constants::P_REF * crate::constants::P_REF * 10f64.powf(floor_db / 10.0)
 }
 
 /// Shortest decimal that reads back as the same f64; −0 is written as 0.
@@ -326,6 +369,24 @@ mod tests {
         assert!(e.contains("`x` = NaN: expected a finite number"), "{e}");
         let e = t.finite_real("x", true).unwrap_err().message;
         assert!(e.contains("`x` = 0: expected a finite number > 0"), "{e}");
+    }
+
+    #[test]
+    fn levels_in_db_shows_msp_as_spl_with_the_floor() {
+        let p2 = crate::constants::P_REF * crate::constants::P_REF;
+        let msp = vec![p2 * 1e8, 0.0, p2 * 1e-25, floor_msp(-200.0)];
+        let mut t = Table::new("t")
+            .with(Column::real("band", Dim::Frequency, vec![500.0; 4]))
+            .with(Column::real("msp", Dim::MeanSquarePressure, msp.clone()));
+        assert_eq!(t.clone().levels_in_db(), t, "unchanged without the flag");
+        t.shown_in_db = Some(-200.0);
+        let shown = t.levels_in_db();
+        assert_eq!(shown.shown_in_db, None);
+        assert!(!shown.has("msp_pa2"));
+        assert_eq!(shown.real("band_hz").unwrap(), &[500.0; 4]);
+        let spl = shown.real("spl_db").unwrap();
+        assert!((spl[0] - 80.0).abs() < 1e-12, "{}", spl[0]);
+        assert_eq!(spl[1..], [-200.0; 3]);
     }
 
     #[test]

@@ -233,6 +233,7 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
         columns,
         origin: String::new(),
         row_lines: None,
+        shown_in_db: noise.shown_in_db,
     };
     debug_assert!(out.columns.iter().any(|c: &Column| c.name() == level_col));
     Ok(out)

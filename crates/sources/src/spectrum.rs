@@ -62,9 +62,11 @@ impl SourceSpectra {
         Ok(())
     }
 
-    /// The source-noise table: rows ordered by time, band, θ (, φ); SPL in
-    /// dB re 20 µPa, a zero ⟨p²⟩ written as `floor_db`; `source_radius_m`
-    /// constant. Non-finite values are an error, never written.
+    /// The source-noise table: rows ordered by time, band, θ (, φ); the
+    /// mean-square pressure in `msp_pa2`, shown as SPL in dB re 20 µPa
+    /// wherever the table leaves the run (`Table::shown_in_db`), a zero
+    /// ⟨p²⟩ (or one below it) as `floor_db`'s; `source_radius_m` constant.
+    /// Non-finite values are an error, never written.
     pub fn to_table(&self, origin: &str, floor_db: f64) -> Result<Table> {
         let with_phi = !self.phis_deg.is_empty();
         let n = self.msp_pa2.len();
@@ -94,17 +96,10 @@ impl SourceSpectra {
         if let Some(k) = msp_all.iter().position(|m| !m.is_finite() || *m < 0.0) {
             return Err(bad(k, msp_all[k]));
         }
-        let p_ref2 = P_REF_PA * P_REF_PA;
-        let spl: Vec<f64> = msp_all
-            .iter()
-            .map(|&msp| {
-                if msp > 0.0 {
-                    (10.0 * (msp / p_ref2).log10()).max(floor_db)
-                } else {
-                    floor_db
-                }
-            })
-            .collect();
+        // The floor as a reader of the dB form had it: what an interpolation
+        // in dB sees of a silent grid point stays what it was.
+        let floor = anopp_core::table::floor_msp(floor_db);
+        let level: Vec<f64> = msp_all.iter().map(|&msp| msp.max(floor)).collect();
         let inner = nph * nth * nb;
         let mut t = Vec::with_capacity(n);
         for &ti in &self.times_s {
@@ -136,12 +131,13 @@ impl SourceSpectra {
         if with_phi {
             table.push(Column::real("phi", Dim::Angle, ph));
         }
-        table.push(Column::real("spl", Dim::Decibel, spl));
+        table.push(Column::real("msp", Dim::MeanSquarePressure, level));
         table.push(Column::real(
             "source_radius",
             Dim::Length,
             vec![self.radius_m; n],
         ));
+        table.shown_in_db = Some(floor_db);
         Ok(table)
     }
 }
@@ -163,6 +159,9 @@ mod tests {
         s.msp_pa2.fill(P_REF_PA * P_REF_PA * 100.0);
         s.msp_pa2[[1, 0, 1, 0]] = 0.0;
         let t = s.to_table("test", -100.0).unwrap();
+        let msp = t.real("msp_pa2").unwrap();
+        assert_eq!(msp[0], P_REF_PA * P_REF_PA * 100.0);
+        let t = t.levels_in_db();
         let spl = t.real("spl_db").unwrap();
         assert_eq!(spl.len(), 2 * 24 * 2);
         assert!((spl[0] - 20.0).abs() < 1e-12);
