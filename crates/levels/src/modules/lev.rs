@@ -11,7 +11,7 @@ use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
-use crate::spectrum::spectrum_levels;
+use crate::spectrum::PreparedBands;
 use crate::tone::ToneMethod;
 
 pub struct Lev;
@@ -176,6 +176,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
             .then(a.1.cmp(&b.1))
             .then(times[&a.2].total_cmp(&times[&b.2]))
     });
+    let mut prepared: Option<PreparedBands> = None;
     for key in keys {
         let bands_map = &spectra[&key];
         let bands_hz: Vec<f64> = bands_map
@@ -193,7 +194,20 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
             })
             .collect();
         let time = times[&key.2];
-        let lv = spectrum_levels(&bands_hz, &spl, method).map_err(|e| {
+        // The band set is checked and prepared once while it repeats (it
+        // does for every spectrum of a history): then only the levels are
+        // checked, as `spectrum_levels` checks them.
+        let lv = match &prepared {
+            Some(p) if p.bands_hz() == bands_hz.as_slice() => {
+                crate::weighting::check_levels(bands_hz.len(), &spl)
+                    .and_then(|()| p.levels(&spl, method))
+            }
+            _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
+                let p = prepared.insert(PreparedBands::new(&bands_hz)?);
+                p.levels(&spl, method)
+            }),
+        }
+        .map_err(|e| {
             Error::input(format!(
                 "observer {}, time {time} s: {e}",
                 observer_order[key.0]
