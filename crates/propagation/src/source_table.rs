@@ -193,6 +193,86 @@ pub(crate) fn unique_sorted(v: &[f64]) -> Vec<f64> {
     u
 }
 
+/// The constant `source_radius_m` of a table, if it has the column.
+fn source_radius(t: &Table) -> Result<Option<f64>> {
+    if !t.has(schema::SOURCE_RADIUS_M) {
+        return Ok(None);
+    }
+    let r = t.real(schema::SOURCE_RADIUS_M)?;
+    if let Some(i) = r.iter().position(|x| *x != r[0] || !(*x > 0.0)) {
+        return Err(Error::input(format!(
+            "{}: {}: source_radius_m must be one positive value for the whole table, found {} after {}",
+            t.origin,
+            t.row_label(i),
+            r[i],
+            r[0]
+        )));
+    }
+    Ok(Some(r[0]))
+}
+
+/// The axes (times, θ, φ) when the rows are the full grid in the order the
+/// source modules write (time, then band, then θ, then φ slowest to
+/// fastest), every axis strictly increasing and every row's value the bits
+/// of its node: what the general reading would find, without its searches.
+/// None for any other table (which the general reading takes).
+fn product_layout(
+    time: &[f64],
+    band_n: &[i32],
+    theta: &[f64],
+    phi: Option<&[f64]>,
+) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let n = time.len();
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+    let run = |v: &[f64]| v.iter().position(|x| !same(*x, v[0])).unwrap_or(v.len());
+    let nph = match phi {
+        Some(p) => p[1..].iter().position(|x| same(*x, p[0]))? + 1,
+        None => 1,
+    };
+    let per_band = match band_n.iter().position(|b| *b != band_n[0]) {
+        Some(k) => k,
+        None => run(time),
+    };
+    let per_time = run(time);
+    if nph == 0 || per_band % nph != 0 || per_band == 0 || per_time % per_band != 0 {
+        return None;
+    }
+    let (nth, nb) = (per_band / nph, per_time / per_band);
+    if n % per_time != 0 {
+        return None;
+    }
+    let nt = n / per_time;
+    let times: Vec<f64> = (0..nt).map(|i| time[i * per_time]).collect();
+    let thetas: Vec<f64> = (0..nth).map(|i| theta[i * nph]).collect();
+    let phis: Vec<f64> = match phi {
+        Some(p) => p[..nph].to_vec(),
+        None => vec![0.0],
+    };
+    let increasing = |v: &[f64]| v.windows(2).all(|w| w[0] < w[1]);
+    if !(increasing(&times) && increasing(&thetas) && increasing(&phis)) {
+        return None;
+    }
+    let b0 = band_n[0];
+    let mut r = 0;
+    for &t in &times {
+        for ib in 0..nb {
+            for &th in &thetas {
+                for &ph in &phis {
+                    let ok = same(time[r], t)
+                        && band_n[r] == b0 + ib as i32
+                        && same(theta[r], th)
+                        && phi.is_none_or(|p| same(p[r], ph));
+                    if !ok {
+                        return None;
+                    }
+                    r += 1;
+                }
+            }
+        }
+    }
+    Some((times, thetas, phis))
+}
+
 impl SourceTable {
     pub fn from_table(t: &Table) -> Result<SourceTable> {
         if t.rows() == 0 {
@@ -212,11 +292,38 @@ impl SourceTable {
                 &zeros
             }
         };
+        let to_msp = |l: f64| P_REF * P_REF * 10f64.powf(l / 10.0);
+        if let Some((times, thetas, phis)) = product_layout(time, &rows.band_n, theta, rows.phi_deg)
+        {
+            // The source modules' row order: each value's place follows from
+            // its row, with no search (the same grid the general path finds).
+            let (nth, nph, nb) = (thetas.len(), phis.len(), rows.bands.len());
+            let mut values = vec![0.0; rows.level.len()];
+            let mut r = 0;
+            for it in 0..times.len() {
+                for ib in 0..nb {
+                    for ith in 0..nth {
+                        for iph in 0..nph {
+                            let l = rows.level[r];
+                            values[((it * nth + ith) * nph + iph) * nb + ib] =
+                                if rows.in_db() { to_msp(l) } else { l };
+                            r += 1;
+                        }
+                    }
+                }
+            }
+            return Ok(SourceTable {
+                times,
+                bands: rows.bands,
+                thetas,
+                phis,
+                msp: values,
+                radius_m: source_radius(t)?,
+                origin: t.origin.clone(),
+            });
+        }
         let msp: Vec<f64> = if rows.in_db() {
-            rows.level
-                .iter()
-                .map(|l| P_REF * P_REF * 10f64.powf(l / 10.0))
-                .collect()
+            rows.level.iter().map(|&l| to_msp(l)).collect()
         } else {
             rows.level.to_vec()
         };
@@ -276,28 +383,13 @@ impl SourceTable {
             }
             values[k] = msp[r];
         }
-        let radius_m = if t.has(schema::SOURCE_RADIUS_M) {
-            let r = t.real(schema::SOURCE_RADIUS_M)?;
-            if let Some(i) = r.iter().position(|x| *x != r[0] || !(*x > 0.0)) {
-                return Err(Error::input(format!(
-                    "{}: {}: source_radius_m must be one positive value for the whole table, found {} after {}",
-                    t.origin,
-                    t.row_label(i),
-                    r[i],
-                    r[0]
-                )));
-            }
-            Some(r[0])
-        } else {
-            None
-        };
         Ok(SourceTable {
             times,
             bands,
             thetas,
             phis,
             msp: values,
-            radius_m,
+            radius_m: source_radius(t)?,
             origin: t.origin.clone(),
         })
     }
@@ -357,6 +449,61 @@ mod tests {
         for v in [periodic, runs, zeros, many, vec![], vec![5.0]] {
             assert_eq!(bits(unique_sorted(&v)), bits(reference(&v)));
         }
+    }
+
+    /// A table in the source modules' row order is read by its layout;
+    /// the same rows in another order by searching: the same grid.
+    #[test]
+    fn the_product_layout_gives_the_searched_grid() {
+        let mut cols: [Vec<f64>; 5] = Default::default();
+        for t in [0.0, 0.5, 2.0] {
+            for b in [500.0, 630.0, 800.0] {
+                for th in [10.0, 90.0] {
+                    for ph in [-30.0, 0.0, 45.0] {
+                        let l = 60.0 + t + b / 100.0 + th / 10.0 + ph / 7.0;
+                        for (c, v) in cols.iter_mut().zip([t, b, th, ph, l]) {
+                            c.push(v);
+                        }
+                    }
+                }
+            }
+        }
+        let make = |cols: &[Vec<f64>; 5], with_phi: bool| {
+            let mut t = Table::new("noise")
+                .with(Column::real("source_time", Dim::Time, cols[0].clone()))
+                .with(Column::real("band", Dim::Frequency, cols[1].clone()))
+                .with(Column::real("theta", Dim::Angle, cols[2].clone()));
+            if with_phi {
+                t.push(Column::real("phi", Dim::Angle, cols[3].clone()));
+            }
+            t.with(Column::real("spl", Dim::Decibel, cols[4].clone()))
+        };
+        let reversed = |cols: &[Vec<f64>; 5]| {
+            let mut r = cols.clone();
+            r.iter_mut().for_each(|c| c.reverse());
+            r
+        };
+        let rows = cols[0].len();
+        let t = SourceTable::from_table(&make(&cols, true)).unwrap();
+        assert_eq!(t.msp.len(), rows);
+        assert_eq!(
+            t,
+            SourceTable::from_table(&make(&reversed(&cols), true)).unwrap()
+        );
+        assert_eq!((t.times.len(), t.thetas.len(), t.phis.len()), (3, 2, 3));
+        // Without φ: one azimuth per (time, band, θ).
+        let one: [Vec<f64>; 5] =
+            std::array::from_fn(|k| cols[k].iter().step_by(3).copied().collect());
+        let t = SourceTable::from_table(&make(&one, false)).unwrap();
+        assert_eq!(t.phis, vec![0.0]);
+        assert_eq!(
+            t,
+            SourceTable::from_table(&make(&reversed(&one), false)).unwrap()
+        );
+        // A repeated row is still refused.
+        let mut dup = one.clone();
+        dup.iter_mut().for_each(|c| c[1] = c[0]);
+        assert!(SourceTable::from_table(&make(&dup, false)).is_err());
     }
 
     fn table(level: Vec<Column>) -> Table {
