@@ -39,17 +39,23 @@ impl Shielding {
     pub fn from_tables(tables: &[&Table]) -> Result<Shielding> {
         let mut out = Shielding::default();
         for t in tables {
-            let obs = t.text(schema::OBSERVER).map_err(|_| {
+            let obs = t.text_ref(schema::OBSERVER).map_err(|_| {
                 Error::input(format!(
                     "{}: a shielding table needs an `observer` column (LOAD's constants = {{ observer = \"…\" }})",
                     t.origin
                 ))
             })?;
             t.finite_real(schema::ATTENUATION_DB, false)?;
-            let mut names: Vec<String> = obs.clone();
+            // The distinct names (a table usually holds one observer).
+            let mut names: Vec<&String> = Vec::new();
+            for o in obs.iter() {
+                if names.last() != Some(&o) && !names.contains(&o) {
+                    names.push(o);
+                }
+            }
             names.sort();
-            names.dedup();
             for name in names {
+                let name = name.clone();
                 if out.observers.iter().any(|(n, _)| *n == name) {
                     return Err(Error::input(format!(
                         "{}: observer `{name}` has shielding in more than one table",
@@ -57,9 +63,15 @@ impl Shielding {
                     )));
                 }
                 let keep: Vec<bool> = obs.iter().map(|o| *o == name).collect();
-                let sub = t.filter_rows(&keep);
+                let sub;
+                let rows = if keep.iter().all(|k| *k) {
+                    *t
+                } else {
+                    sub = t.filter_rows(&keep);
+                    &sub
+                };
                 let grid = Grid::from_long(
-                    &sub,
+                    rows,
                     &[schema::SOURCE_TIME_S, schema::BAND_HZ],
                     schema::ATTENUATION_DB,
                 )?;

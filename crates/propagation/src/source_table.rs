@@ -238,7 +238,7 @@ fn product_layout(
         return None;
     }
     let (nth, nb) = (per_band / nph, per_time / per_band);
-    if n % per_time != 0 {
+    if !n.is_multiple_of(per_time) {
         return None;
     }
     let nt = n / per_time;
