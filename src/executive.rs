@@ -639,7 +639,10 @@ pub fn execute(
             );
             (i, r)
         };
-        let ran: Vec<_> = if threads > 1 && now.len() > 1 {
+        // A module that streams files or shows a progress bar (FPT) runs
+        // alone: its file names are fixed, and it is parallel inside.
+        let alone = now.iter().any(|&i| plan.steps[i].module.code() == "FPT");
+        let ran: Vec<_> = if threads > 1 && now.len() > 1 && !alone {
             now.par_iter().map(run).collect()
         } else {
             now.iter().map(run).collect()
