@@ -95,8 +95,27 @@ pub fn plan(deck: Deck) -> Result<Plan> {
     // `check` opens and validates every input file and the tables bound to
     // roles with a known shape (a flight path) are checked before running.
     let mut loaded: BTreeMap<String, Table> = BTreeMap::new();
+    // The files entries read at check (LOAD's, ABS's), read in parallel
+    // first; each result is taken where the entry is planned, so errors
+    // come in deck order as before (an entry whose parameters do not
+    // resolve is read there, after its parameter error).
+    let mut at_check: Vec<Option<Result<Option<Table>>>> = {
+        use rayon::prelude::*;
+        deck.entries
+            .par_iter()
+            .map(|e| {
+                let module = find_module(&e.module)?;
+                if !matches!(module.code(), "LOAD" | "ABS") {
+                    return None;
+                }
+                let (params, _) =
+                    resolve_params(module.code(), module.params(), &e.params, deck.units).ok()?;
+                Some(module.table_at_check(&params, &deck_dir, deck.units))
+            })
+            .collect()
+    };
 
-    for e in &deck.entries {
+    for (entry, e) in deck.entries.iter().enumerate() {
         let module = find_module(&e.module).ok_or_else(|| {
             let hint = closest(&e.module.to_uppercase(), codes.iter().copied())
                 .map(|c| format!("; did you mean {c}?"))
@@ -267,7 +286,10 @@ pub fn plan(deck: Deck) -> Result<Plan> {
                 err.context(format!("{}: {label}", e.location))
             }
         })?;
-        let prepared = module.table_at_check(&params, &deck_dir, deck.units)?;
+        let prepared = match at_check[entry].take() {
+            Some(read) => read?,
+            None => module.table_at_check(&params, &deck_dir, deck.units)?,
+        };
         if let Some(t) = &prepared {
             for name in output_names.values() {
                 loaded.insert(name.clone(), t.clone());
