@@ -176,53 +176,43 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
             .then(a.1.cmp(&b.1))
             .then(times[&a.2].total_cmp(&times[&b.2]))
     });
-    // The spectra's levels in parallel (each on its own; the band set is
-    // checked and prepared once per worker while it repeats, as it does for
-    // every spectrum of a history: then only the levels are checked, as
-    // `spectrum_levels` checks them), the rows in key order after.
-    use rayon::prelude::*;
-    let levels: Vec<Result<_>> = keys
-        .par_iter()
-        .map_init(
-            || None::<PreparedBands>,
-            |prepared, key| {
-                let bands_map = &spectra[key];
-                let bands_hz: Vec<f64> = bands_map
-                    .keys()
-                    .map(|&n| crate::bands::nominal_of(n).unwrap_or(0.0))
-                    .collect();
-                let spl: Vec<f64> = bands_map
-                    .values()
-                    .map(|&ms| {
-                        if ms > 0.0 {
-                            10.0 * ms.log10()
-                        } else {
-                            f64::NEG_INFINITY
-                        }
-                    })
-                    .collect();
-                match &*prepared {
-                    Some(p) if p.bands_hz() == bands_hz.as_slice() => {
-                        crate::weighting::check_levels(bands_hz.len(), &spl)
-                            .and_then(|()| p.levels(&spl, method))
-                    }
-                    _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
-                        let p = prepared.insert(PreparedBands::new(&bands_hz)?);
-                        p.levels(&spl, method)
-                    }),
+    let mut prepared: Option<PreparedBands> = None;
+    for key in keys {
+        let bands_map = &spectra[&key];
+        let bands_hz: Vec<f64> = bands_map
+            .keys()
+            .map(|&n| crate::bands::nominal_of(n).unwrap_or(0.0))
+            .collect();
+        let spl: Vec<f64> = bands_map
+            .values()
+            .map(|&ms| {
+                if ms > 0.0 {
+                    10.0 * ms.log10()
+                } else {
+                    f64::NEG_INFINITY
                 }
-                .map_err(|e| {
-                    Error::input(format!(
-                        "observer {}, time {} s: {e}",
-                        observer_order[key.0], times[&key.2]
-                    ))
-                })
-            },
-        )
-        .collect();
-    for (key, lv) in keys.iter().zip(levels) {
-        let lv = lv?;
+            })
+            .collect();
         let time = times[&key.2];
+        // The band set is checked and prepared once while it repeats (it
+        // does for every spectrum of a history): then only the levels are
+        // checked, as `spectrum_levels` checks them.
+        let lv = match &prepared {
+            Some(p) if p.bands_hz() == bands_hz.as_slice() => {
+                crate::weighting::check_levels(bands_hz.len(), &spl)
+                    .and_then(|()| p.levels(&spl, method))
+            }
+            _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
+                let p = prepared.insert(PreparedBands::new(&bands_hz)?);
+                p.levels(&spl, method)
+            }),
+        }
+        .map_err(|e| {
+            Error::input(format!(
+                "observer {}, time {time} s: {e}",
+                observer_order[key.0]
+            ))
+        })?;
         let row = [
             time,
             lv.oaspl_db,

@@ -180,15 +180,6 @@ fn band_frequencies(n: i32) -> (f64, f64) {
 }
 
 impl Rows {
-    fn append(&mut self, mut other: Rows) {
-        self.obs.append(&mut other.obs);
-        self.comp.append(&mut other.comp);
-        self.t.append(&mut other.t);
-        self.b.append(&mut other.b);
-        self.f.append(&mut other.f);
-        self.l.append(&mut other.l);
-    }
-
     fn push(&mut self, obs: &str, comp: &str, h: &History) {
         for (t, spec) in h {
             for (&n, &v) in spec {
@@ -251,42 +242,20 @@ impl Module for Sum {
                 ctx.params.where_("total")
             )));
         }
-        use rayon::prelude::*;
-        // Each component's rows and each observer's total on their own (in
-        // parallel), joined in order.
-        let pairs: Vec<(usize, usize)> = (0..cs.histories.len())
-            .flat_map(|c| (0..cs.histories[c].len()).map(move |o| (c, o)))
-            .collect();
-        let parts: Vec<Rows> = pairs
-            .par_iter()
-            .map(|&(c, o)| {
-                let mut r = Rows::default();
-                r.push(&cs.observers[o], &cs.components[c], &cs.histories[c][o]);
-                r
-            })
-            .collect();
         let mut rows = Rows::default();
-        for part in parts {
-            rows.append(part);
+        for (c, per_obs) in cs.histories.iter().enumerate() {
+            for (o, h) in per_obs.iter().enumerate() {
+                rows.push(&cs.observers[o], &cs.components[c], h);
+            }
         }
         let mut warnings = Vec::new();
         // Summed in the order of the component names, so that the total's
         // bits do not depend on the order the tables are given in.
         let mut by_name: Vec<usize> = (0..cs.components.len()).collect();
         by_name.sort_by(|&a, &b| cs.components[a].cmp(&cs.components[b]));
-        let totals: Vec<(History, Vec<usize>, Rows)> = cs
-            .observers
-            .par_iter()
-            .enumerate()
-            .map(|(o, name)| {
-                let hs: Vec<&History> = by_name.iter().map(|&c| &cs.histories[c][o]).collect();
-                let (h, outside) = total_history(&hs);
-                let mut r = Rows::default();
-                r.push(name, &total, &h);
-                (h, outside, r)
-            })
-            .collect();
-        for (name, (h, outside, r)) in cs.observers.iter().zip(totals) {
+        for (o, name) in cs.observers.iter().enumerate() {
+            let hs: Vec<&History> = by_name.iter().map(|&c| &cs.histories[c][o]).collect();
+            let (h, outside) = total_history(&hs);
             for (k, n) in outside.iter().enumerate() {
                 if *n > 0 {
                     warnings.push(format!(
@@ -296,7 +265,7 @@ impl Module for Sum {
                     ));
                 }
             }
-            rows.append(r);
+            rows.push(name, &total, &h);
         }
         for w in warnings {
             ctx.warn(w);
