@@ -82,7 +82,7 @@ pub struct ComponentSeries {
 
 /// Rows of `t` whose `component` is `name`.
 fn of_component(kind: &str, t: &Table, name: &str) -> Result<Table> {
-    let c = text(kind, t, "component")?;
+    let c = text(kind, t, schema::COMPONENT)?;
     let keep: Vec<bool> = c.iter().map(|x| x == name).collect();
     Ok(t.filter_rows(&keep))
 }
@@ -99,9 +99,9 @@ pub fn observer_data(
     if !epnl.has(schema::COMPONENT) {
         return observer_data_one(levels, epnl, spectra);
     }
-    require("levels", levels, &["component"])?;
+    require("levels", levels, &[schema::COMPONENT])?;
     let mut order: Vec<String> = Vec::new();
-    for c in text("epnl", epnl, "component")? {
+    for c in text("epnl", epnl, schema::COMPONENT)? {
         if !order.contains(&c) {
             order.push(c);
         }
@@ -237,13 +237,17 @@ fn observer_data_one(
     spectra: Option<&Table>,
 ) -> Result<Vec<ObserverData>> {
     // --- levels ---
-    require("levels", levels, &["observer", "time_s", "pnlt_tpndb"])?;
-    let lobs = text("levels", levels, "observer")?;
+    require(
+        "levels",
+        levels,
+        &[schema::OBSERVER, schema::TIME_S, schema::PNLT_TPNDB],
+    )?;
+    let lobs = text("levels", levels, schema::OBSERVER)?;
     let ln = lobs.len();
-    let lt = real("levels", levels, "time_s", ln)?;
-    let lpnlt = real("levels", levels, "pnlt_tpndb", ln)?;
+    let lt = real("levels", levels, schema::TIME_S, ln)?;
+    let lpnlt = real("levels", levels, schema::PNLT_TPNDB, ln)?;
     let lpnl = opt_real("levels", levels, "pnl_pndb", ln)?;
-    let lla = opt_real("levels", levels, "la_dba", ln)?;
+    let lla = opt_real("levels", levels, schema::LA_DBA, ln)?;
     let ltone = opt_real("levels", levels, "tone_band_hz", ln)?;
     let mut level_rows: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
     for (i, o) in lobs.iter().enumerate() {
@@ -255,17 +259,17 @@ fn observer_data_one(
         "epnl",
         epnl,
         &[
-            "observer",
-            "epnl_epndb",
+            schema::OBSERVER,
+            schema::EPNL_EPNDB,
             "pnltm_tpndb",
             "t_pnltm_s",
             "t_10db_start_s",
             "t_10db_end_s",
         ],
     )?;
-    let eobs = text("epnl", epnl, "observer")?;
+    let eobs = text("epnl", epnl, schema::OBSERVER)?;
     let en = eobs.len();
-    let e_epnl = real("epnl", epnl, "epnl_epndb", en)?;
+    let e_epnl = real("epnl", epnl, schema::EPNL_EPNDB, en)?;
     let e_pnltm = real("epnl", epnl, "pnltm_tpndb", en)?;
     let e_tm = real("epnl", epnl, "t_pnltm_s", en)?;
     let e_t0 = real("epnl", epnl, "t_10db_start_s", en)?;
@@ -339,15 +343,20 @@ fn observer_data_one(
             require(
                 "received_spectra",
                 t,
-                &["observer", "time_s", "band_hz", "spl_db"],
+                &[
+                    schema::OBSERVER,
+                    schema::TIME_S,
+                    schema::BAND_HZ,
+                    schema::SPL_DB,
+                ],
             )?;
-            let obs = text("received_spectra", t, "observer")?;
+            let obs = text("received_spectra", t, schema::OBSERVER)?;
             let n = obs.len();
             Some(Spectra {
                 t,
-                time: real("received_spectra", t, "time_s", n)?,
-                band: real("received_spectra", t, "band_hz", n)?,
-                spl: real("received_spectra", t, "spl_db", n)?,
+                time: real("received_spectra", t, schema::TIME_S, n)?,
+                band: real("received_spectra", t, schema::BAND_HZ, n)?,
+                spl: real("received_spectra", t, schema::SPL_DB, n)?,
                 obs,
             })
         }
