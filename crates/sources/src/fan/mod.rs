@@ -280,96 +280,164 @@ pub fn fan_noise(
     radius_m: f64,
     bands: &[Band],
 ) -> (FanSpectra, Vec<Tone>) {
-    let nb = bands.len();
-    let mut s = FanSpectra {
-        inlet_broadband: vec![0.0; nb],
-        discharge_broadband: vec![0.0; nb],
-        inlet_tones: vec![0.0; nb],
-        discharge_tones: vec![0.0; nb],
-        combination_tones: vec![0.0; nb],
-    };
+    let mut s = FanSpectra::default();
     let mut tones = Vec::new();
-    let Some(base) = base_term_db(op, radius_m, o.ambient) else {
-        return (s, tones);
-    };
-    let (m_t, _, m_r) = tip_machs(op, d);
-    let doppler = 1.0 - op.flight_mach * theta_deg.to_radians().cos();
-    let t = base + doppler_db(op.flight_mach, theta_deg);
-    let f_b = d.blades as f64 * op.rotational_speed_hz / doppler;
-    let (rss, dist, igv) = (d.rss_percent, d.inlet_distortion, d.inlet_guide_vanes);
-    let m_d = d.design_tip_mach;
-
-    // Broadband.
-    let bb = o.broadband;
-    let l_ib = t
-        + f1_inlet_broadband(bb, m_r, m_d)
-        + f2_broadband(bb, Path::Inlet, rss, dist)
-        + f3_broadband(bb, Path::Inlet, theta_deg);
-    let l_db = t
-        + f1_discharge_broadband(bb, m_r, m_d)
-        + f2_broadband(bb, Path::Discharge, rss, dist)
-        + f3_broadband(bb, Path::Discharge, theta_deg)
-        + igv_db(Path::Discharge, false, igv);
-    for (j, band) in bands.iter().enumerate() {
-        let shape = broadband_shape_db(bb, band.centre_hz / f_b);
-        s.inlet_broadband[j] = msp(l_ib + shape);
-        s.discharge_broadband[j] = msp(l_db + shape);
-    }
-
-    // Rotor–stator tones.
-    let tm = o.tones;
-    let l_it = t
-        + f1_inlet_tones(tm, o.inlet_tone_form, m_r, m_d)
-        + f2_tones(tm, Path::Inlet, rss, dist)
-        + f3_tones(tm, Path::Inlet, theta_deg);
-    let l_dt = t
-        + f1_discharge_tones(tm, m_r, m_d)
-        + f2_tones(tm, Path::Discharge, rss, dist)
-        + f3_tones(tm, Path::Discharge, theta_deg)
-        + igv_db(Path::Discharge, true, igv);
-    let cut = is_cut_off(o.cutoff, m_t, d.blades, d.vanes);
-    for h in 1..=o.harmonics {
-        let f = h as f64 * f_b;
-        // GE: the in-flight clean-up where the inflow is clean (see the
-        // module doc for why not pyNA's code's reading).
-        let tcs = if tm == Method::GeLargeFan && !dist {
-            cleanup_db(o.cleanup, h, theta_deg)
-        } else {
-            0.0
-        };
-        let distortion = if dist {
-            msp(l_it - tcs - 10.0 * (h as f64 - 1.0))
-        } else {
-            0.0
-        };
-        let p_in =
-            msp(l_it - harmonic_drop_db(tm, Path::Inlet, h, cut, igv, m_r) - tcs) + distortion;
-        let p_dis = msp(l_dt - harmonic_drop_db(tm, Path::Discharge, h, cut, igv, m_r));
-        for (path, p, out) in [
-            (Path::Inlet, p_in, &mut s.inlet_tones),
-            (Path::Discharge, p_dis, &mut s.discharge_tones),
-        ] {
-            tones.push(Tone {
-                path,
-                harmonic: h,
-                frequency_hz: f,
-                msp_pa2: p,
-            });
-            for (j, w) in tone_band_weights(f, bands, o.tone_filter_width) {
-                out[j] += w * p;
-            }
-        }
-    }
-
-    // Combination tones (inlet).
-    if o.combination_tones {
-        for (j, band) in bands.iter().enumerate() {
-            if let Some(c) = combination_db(tm, m_r, theta_deg, band.centre_hz / f_b, igv) {
-                s.combination_tones[j] = msp(t + c);
-            }
-        }
-    }
+    let filter = ToneFilter::new(bands, o.tone_filter_width);
+    FanAtTime::new(op, d, o, radius_m).spectra(theta_deg, bands, &filter, &mut s, &mut tones);
     (s, tones)
+}
+
+/// The terms of [`fan_noise`] that do not depend on the angle, worked out
+/// once per source time (the same operations, so the same bits).
+#[derive(Debug, Clone, Copy)]
+pub struct FanAtTime<'a> {
+    op: &'a FanOperating,
+    d: &'a FanDesign,
+    o: &'a FanOptions,
+    /// None: no fan noise (ΔT or ṁ not positive).
+    base: Option<f64>,
+    m_r: f64,
+    cut: bool,
+    /// F1 + F2 of inlet and discharge broadband, inlet and discharge tones,
+    /// each kept as its two terms (the sums run in the original order).
+    ib: (f64, f64),
+    db: (f64, f64),
+    it: (f64, f64),
+    dt: (f64, f64),
+}
+
+impl<'a> FanAtTime<'a> {
+    pub fn new(
+        op: &'a FanOperating,
+        d: &'a FanDesign,
+        o: &'a FanOptions,
+        radius_m: f64,
+    ) -> FanAtTime<'a> {
+        let base = base_term_db(op, radius_m, o.ambient);
+        let (m_t, _, m_r) = tip_machs(op, d);
+        let (rss, dist) = (d.rss_percent, d.inlet_distortion);
+        let m_d = d.design_tip_mach;
+        let (bb, tm) = (o.broadband, o.tones);
+        FanAtTime {
+            op,
+            d,
+            o,
+            base,
+            m_r,
+            cut: is_cut_off(o.cutoff, m_t, d.blades, d.vanes),
+            ib: (
+                f1_inlet_broadband(bb, m_r, m_d),
+                f2_broadband(bb, Path::Inlet, rss, dist),
+            ),
+            db: (
+                f1_discharge_broadband(bb, m_r, m_d),
+                f2_broadband(bb, Path::Discharge, rss, dist),
+            ),
+            it: (
+                f1_inlet_tones(tm, o.inlet_tone_form, m_r, m_d),
+                f2_tones(tm, Path::Inlet, rss, dist),
+            ),
+            dt: (
+                f1_discharge_tones(tm, m_r, m_d),
+                f2_tones(tm, Path::Discharge, rss, dist),
+            ),
+        }
+    }
+
+    /// [`fan_noise`] at θ into `s` and `tones` (overwritten; their buffers
+    /// are reused), `filter` being `ToneFilter::new(bands, o.tone_filter_width)`.
+    pub fn spectra(
+        &self,
+        theta_deg: f64,
+        bands: &[Band],
+        filter: &ToneFilter,
+        s: &mut FanSpectra,
+        tones: &mut Vec<Tone>,
+    ) {
+        let nb = bands.len();
+        for v in [
+            &mut s.inlet_broadband,
+            &mut s.discharge_broadband,
+            &mut s.inlet_tones,
+            &mut s.discharge_tones,
+            &mut s.combination_tones,
+        ] {
+            v.clear();
+            v.resize(nb, 0.0);
+        }
+        tones.clear();
+        let Some(base) = self.base else {
+            return;
+        };
+        let (op, d, o, m_r) = (self.op, self.d, self.o, self.m_r);
+        let doppler = 1.0 - op.flight_mach * theta_deg.to_radians().cos();
+        let t = base + doppler_db(op.flight_mach, theta_deg);
+        let f_b = d.blades as f64 * op.rotational_speed_hz / doppler;
+        let (dist, igv) = (d.inlet_distortion, d.inlet_guide_vanes);
+
+        // Broadband.
+        let bb = o.broadband;
+        let l_ib = t + self.ib.0 + self.ib.1 + f3_broadband(bb, Path::Inlet, theta_deg);
+        let l_db = t
+            + self.db.0
+            + self.db.1
+            + f3_broadband(bb, Path::Discharge, theta_deg)
+            + igv_db(Path::Discharge, false, igv);
+        for (j, band) in bands.iter().enumerate() {
+            let shape = broadband_shape_db(bb, band.centre_hz / f_b);
+            s.inlet_broadband[j] = msp(l_ib + shape);
+            s.discharge_broadband[j] = msp(l_db + shape);
+        }
+
+        // Rotor–stator tones.
+        let tm = o.tones;
+        let l_it = t + self.it.0 + self.it.1 + f3_tones(tm, Path::Inlet, theta_deg);
+        let l_dt = t
+            + self.dt.0
+            + self.dt.1
+            + f3_tones(tm, Path::Discharge, theta_deg)
+            + igv_db(Path::Discharge, true, igv);
+        let cut = self.cut;
+        for h in 1..=o.harmonics {
+            let f = h as f64 * f_b;
+            // GE: the in-flight clean-up where the inflow is clean (see the
+            // module doc for why not pyNA's code's reading).
+            let tcs = if tm == Method::GeLargeFan && !dist {
+                cleanup_db(o.cleanup, h, theta_deg)
+            } else {
+                0.0
+            };
+            let distortion = if dist {
+                msp(l_it - tcs - 10.0 * (h as f64 - 1.0))
+            } else {
+                0.0
+            };
+            let p_in =
+                msp(l_it - harmonic_drop_db(tm, Path::Inlet, h, cut, igv, m_r) - tcs) + distortion;
+            let p_dis = msp(l_dt - harmonic_drop_db(tm, Path::Discharge, h, cut, igv, m_r));
+            for (path, p, out) in [
+                (Path::Inlet, p_in, &mut s.inlet_tones),
+                (Path::Discharge, p_dis, &mut s.discharge_tones),
+            ] {
+                tones.push(Tone {
+                    path,
+                    harmonic: h,
+                    frequency_hz: f,
+                    msp_pa2: p,
+                });
+                filter.for_each(f, |j, w| out[j] += w * p);
+            }
+        }
+
+        // Combination tones (inlet).
+        if o.combination_tones {
+            for (j, band) in bands.iter().enumerate() {
+                if let Some(c) = combination_db(tm, m_r, theta_deg, band.centre_hz / f_b, igv) {
+                    s.combination_tones[j] = msp(t + c);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -396,35 +396,80 @@ pub fn combination_db(
 /// the only width that keeps the tone's energy exactly: with w < 1 the
 /// weights of a tone sum to between about 0.99 and 1.05.
 pub fn tone_band_weights(f_hz: f64, bands: &[Band], width: f64) -> Vec<(usize, f64)> {
-    let f1 = 0.78250188 + 0.10874906 * width;
-    let f2 = 1.0 - 0.10874906 * width;
-    let f3 = 1.0 + 0.12201845 * width;
-    let f4 = 1.2440369 - 0.12201845 * width;
     let mut out = Vec::new();
-    if !(f_hz.is_finite() && f_hz > 0.0) {
-        return out;
-    }
-    for (i, b) in bands.iter().enumerate() {
-        if width >= 1.0 {
-            let (lo, hi) = b.edges_hz();
-            if f_hz >= lo && f_hz < hi {
-                out.push((i, 1.0));
-            }
-            continue;
-        }
-        let r = f_hz / b.centre_hz;
-        let w = if r < f1 || r > f4 {
-            0.0
-        } else if r > f3 {
-            (f4 - r) / (f4 - f3)
-        } else if r < f2 {
-            (r - f1) / (f2 - f1)
-        } else {
-            1.0
-        };
-        if w > 0.0 {
-            out.push((i, w));
-        }
-    }
+    ToneFilter::new(bands, width).for_each(f_hz, |i, w| out.push((i, w)));
     out
+}
+
+/// [`tone_band_weights`] on fixed bands and width, the band edges worked
+/// out once: a fan run places 20 tones per source time and angle.
+#[derive(Debug, Clone)]
+pub struct ToneFilter {
+    width: f64,
+    centres: Vec<f64>,
+    /// Band edges when `width ≥ 1`.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// Both edge lists increase, so the bands holding a tone are the
+    /// contiguous run found by two searches (else every band is tried).
+    sorted: bool,
+}
+
+impl ToneFilter {
+    pub fn new(bands: &[Band], width: f64) -> ToneFilter {
+        let (lo, hi): (Vec<f64>, Vec<f64>) = bands.iter().map(|b| b.edges_hz()).unzip();
+        let sorted = lo.windows(2).all(|w| w[0] <= w[1]) && hi.windows(2).all(|w| w[0] <= w[1]);
+        ToneFilter {
+            width,
+            centres: bands.iter().map(|b| b.centre_hz).collect(),
+            lo,
+            hi,
+            sorted,
+        }
+    }
+
+    /// Calls `f(band index, weight)` for each band of non-zero weight, in
+    /// band order: the pairs [`tone_band_weights`] returns.
+    pub fn for_each(&self, f_hz: f64, mut f: impl FnMut(usize, f64)) {
+        if !(f_hz.is_finite() && f_hz > 0.0) {
+            return;
+        }
+        let width = self.width;
+        if width >= 1.0 {
+            if self.sorted {
+                // lo ≤ f holds on a prefix, f < hi on a suffix.
+                let end = self.lo.partition_point(|&lo| lo <= f_hz);
+                let start = self.hi.partition_point(|&hi| hi <= f_hz);
+                for i in start..end {
+                    f(i, 1.0);
+                }
+            } else {
+                for i in 0..self.lo.len() {
+                    if f_hz >= self.lo[i] && f_hz < self.hi[i] {
+                        f(i, 1.0);
+                    }
+                }
+            }
+            return;
+        }
+        let f1 = 0.78250188 + 0.10874906 * width;
+        let f2 = 1.0 - 0.10874906 * width;
+        let f3 = 1.0 + 0.12201845 * width;
+        let f4 = 1.2440369 - 0.12201845 * width;
+        for (i, &c) in self.centres.iter().enumerate() {
+            let r = f_hz / c;
+            let w = if r < f1 || r > f4 {
+                0.0
+            } else if r > f3 {
+                (f4 - r) / (f4 - f3)
+            } else if r < f2 {
+                (r - f1) / (f2 - f1)
+            } else {
+                1.0
+            };
+            if w > 0.0 {
+                f(i, w);
+            }
+        }
+    }
 }

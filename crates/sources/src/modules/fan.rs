@@ -33,8 +33,8 @@ use anopp_core::schema;
 use anopp_core::{Column, Dim, Error, Result, Table};
 
 use crate::fan::{
-    fan_noise, tip_machs, AmbientScaling, CutoffRule, FanDesign, FanOperating, FanOptions,
-    FlightCleanup, InletToneForm, Method, Path,
+    tip_machs, AmbientScaling, CutoffRule, FanAtTime, FanDesign, FanOperating, FanOptions,
+    FanSpectra, FlightCleanup, InletToneForm, Method, Path, ToneFilter,
 };
 use crate::spectrum::{SourceSpectra, P_REF_PA};
 
@@ -325,6 +325,8 @@ impl Module for Fan {
         let mut silent = 0usize;
         let mut supersonic = 0usize;
         let want_tones = ctx.wants("tones");
+        let filter = ToneFilter::new(&bands, o.tone_filter_width);
+        let (mut s, mut tones) = (FanSpectra::default(), Vec::new());
         for i in 0..time.len() {
             let op = FanOperating {
                 temperature_rise_k: dt[i],
@@ -340,8 +342,9 @@ impl Module for Fan {
             if tip_machs(&op, &d).2 > 1.0 {
                 supersonic += 1;
             }
+            let at = FanAtTime::new(&op, &d, &o, radius);
             for (k, &theta) in thetas.iter().enumerate() {
-                let (s, tones) = fan_noise(&op, &d, &o, theta, radius, &bands);
+                at.spectra(theta, &bands, &filter, &mut s, &mut tones);
                 for j in 0..bands.len() {
                     ib.msp_pa2[[i, j, k, 0]] = engines * s.inlet_broadband[j];
                     it.msp_pa2[[i, j, k, 0]] = engines * s.inlet_tones[j];
@@ -349,7 +352,7 @@ impl Module for Fan {
                     dtn.msp_pa2[[i, j, k, 0]] = engines * s.discharge_tones[j];
                     ct.msp_pa2[[i, j, k, 0]] = engines * s.combination_tones[j];
                 }
-                for tone in tones.into_iter().filter(|_| want_tones) {
+                for tone in tones.iter().filter(|_| want_tones) {
                     let msp = engines * tone.msp_pa2;
                     tt.push(time[i]);
                     tth.push(theta);
