@@ -242,43 +242,113 @@ pub fn jet_mixing_msp_star(
     radius_star: f64,
     out: &mut OutsideTables,
 ) -> Vec<f64> {
-    let t = tables();
-    let v = s.velocity_star;
-    let lv = v.log10();
-    if outside(&t.log10_p, 0, lv) || outside(&t.omega, 0, lv) {
-        out.velocity += 1;
+    JetAtTime::new(s, freqs_star, radius_star)
+        .msp_star(theta_deg, out)
+        .to_vec()
+}
+
+/// [`jet_mixing_msp_star`] at one jet state for one angle after another,
+/// with the same bits: Π* and D_j* are worked out once; the Strouhal
+/// numbers' logarithms are kept while ξ is the same (1 up to 120°); and
+/// 10^(−X/10) is kept while Table VI gives the same X in every band (it
+/// does not vary below 90°), so those angles cost a lookup per band and no
+/// power.
+pub struct JetAtTime<'a> {
+    s: JetState,
+    freqs_star: &'a [f64],
+    radius_star: f64,
+    lv: f64,
+    power: f64,
+    dj: f64,
+    /// The bits of ξ that `log10_s` is for.
+    xi_bits: Option<u64>,
+    log10_s: Vec<f64>,
+    /// X per band of the angle `f` was made for, and 10^(−X/10).
+    x: Vec<f64>,
+    x_new: Vec<f64>,
+    f: Option<Vec<f64>>,
+    msp: Vec<f64>,
+}
+
+impl<'a> JetAtTime<'a> {
+    pub fn new(s: &JetState, freqs_star: &'a [f64], radius_star: f64) -> JetAtTime<'a> {
+        JetAtTime {
+            s: *s,
+            freqs_star,
+            radius_star,
+            lv: s.velocity_star.log10(),
+            power: jet_mixing_power_star(s),
+            dj: (4.0 * s.area_star / std::f64::consts::PI).sqrt(),
+            xi_bits: None,
+            log10_s: Vec::new(),
+            x: Vec::new(),
+            x_new: Vec::new(),
+            f: None,
+            msp: Vec::new(),
+        }
     }
-    if outside(&t.minus_10log10_f, 1, s.total_temperature_star) {
-        out.temperature += 1;
-    }
-    if v > 1.4 && theta_deg > 120.0 && outside(&t.xi, 0, v) {
-        out.strouhal_correction += 1;
-    }
-    let d = 10f64.powf(log10_directivity(theta_deg, lv));
-    let xi = strouhal_correction(v, theta_deg);
-    let dj = (4.0 * s.area_star / std::f64::consts::PI).sqrt();
-    let convection = 1.0 - s.aircraft_mach * (theta_deg - s.inclination_deg).to_radians().cos();
-    let flight = ((v - s.aircraft_mach) / v).powf(forward_velocity_index(theta_deg));
-    let base = jet_mixing_power_star(s) * s.area_star
-        / (4.0 * std::f64::consts::PI * radius_star * radius_star)
-        * d
-        / convection
-        * flight;
-    // Table VI at this θ, T_t* and V*: only the Strouhal number varies.
-    let spectral = t
-        .minus_10log10_f
-        .along_last(&[theta_deg, s.total_temperature_star, lv]);
-    freqs_star
-        .iter()
-        .map(|&f| {
-            let ls = (f * dj / (xi * (v - s.aircraft_mach))).log10();
+
+    /// ⟨p²⟩* per band at θ, as [`jet_mixing_msp_star`].
+    pub fn msp_star(&mut self, theta_deg: f64, out: &mut OutsideTables) -> &[f64] {
+        let t = tables();
+        let s = &self.s;
+        let v = s.velocity_star;
+        let lv = self.lv;
+        if outside(&t.log10_p, 0, lv) || outside(&t.omega, 0, lv) {
+            out.velocity += 1;
+        }
+        if outside(&t.minus_10log10_f, 1, s.total_temperature_star) {
+            out.temperature += 1;
+        }
+        if v > 1.4 && theta_deg > 120.0 && outside(&t.xi, 0, v) {
+            out.strouhal_correction += 1;
+        }
+        let d = 10f64.powf(log10_directivity(theta_deg, lv));
+        let xi = strouhal_correction(v, theta_deg);
+        let convection = 1.0 - s.aircraft_mach * (theta_deg - s.inclination_deg).to_radians().cos();
+        let flight = ((v - s.aircraft_mach) / v).powf(forward_velocity_index(theta_deg));
+        let radius_star = self.radius_star;
+        let base =
+            self.power * s.area_star / (4.0 * std::f64::consts::PI * radius_star * radius_star) * d
+                / convection
+                * flight;
+        if self.xi_bits != Some(xi.to_bits()) {
+            let dj = self.dj;
+            self.log10_s.clear();
+            self.log10_s.extend(
+                self.freqs_star
+                    .iter()
+                    .map(|&f| (f * dj / (xi * (v - s.aircraft_mach))).log10()),
+            );
+            self.xi_bits = Some(xi.to_bits());
+        }
+        // Table VI at this θ, T_t* and V*: only the Strouhal number varies.
+        let spectral = t
+            .minus_10log10_f
+            .along_last(&[theta_deg, s.total_temperature_star, lv]);
+        self.x_new.clear();
+        for &ls in &self.log10_s {
             if outside(&t.minus_10log10_f, 3, ls) {
                 out.strouhal += 1;
             }
-            let x = spectral.at(ls);
-            base * 10f64.powf(-x / 10.0)
-        })
-        .collect()
+            self.x_new.push(spectral.at(ls));
+        }
+        let same = self.f.is_some()
+            && self.x.len() == self.x_new.len()
+            && self
+                .x
+                .iter()
+                .zip(&self.x_new)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same {
+            std::mem::swap(&mut self.x, &mut self.x_new);
+            self.f = Some(self.x.iter().map(|&x| 10f64.powf(-x / 10.0)).collect());
+        }
+        let f = self.f.as_deref().unwrap_or(&[]);
+        self.msp.clear();
+        self.msp.extend(f.iter().map(|&f| base * f));
+        &self.msp
+    }
 }
 
 #[cfg(test)]
@@ -381,6 +451,25 @@ mod tests {
             .map(|k| spectral_function_db(90.0, 1.7, lv, -2.0 + k as f64 * 0.01))
             .fold(f64::INFINITY, f64::min);
         assert!((x_peak - x_min).abs() < 0.05, "{x_peak} {x_min}");
+    }
+
+    #[test]
+    fn one_state_over_every_angle_gives_each_angles_own_bits() {
+        let freqs: Vec<f64> = (17..=40)
+            .map(|n| 10f64.powf(n as f64 / 10.0) / 340.0)
+            .collect();
+        for v in [0.9, 1.6, 2.2] {
+            let s = state(v, 0.25);
+            let (mut a, mut b) = (OutsideTables::default(), OutsideTables::default());
+            let mut at = JetAtTime::new(&s, &freqs, 0.3);
+            for th in (0..=18).map(|k| 10.0 * k as f64).chain([95.0, 125.0, 45.0]) {
+                let shared = at.msp_star(th, &mut a).to_vec();
+                let alone = jet_mixing_msp_star(&s, th, &freqs, 0.3, &mut b);
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&shared), bits(&alone), "V* = {v}, θ = {th}");
+            }
+            assert_eq!(a, b);
+        }
     }
 
     #[test]

@@ -26,7 +26,7 @@ use super::{
     BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
     SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
 };
-use crate::jet_mixing::{jet_mixing_msp_star, JetState, OutsideTables};
+use crate::jet_mixing::{JetAtTime, JetState, OutsideTables};
 
 /// The SGLJET deck module.
 pub struct Sgljet;
@@ -129,9 +129,9 @@ impl Module for Sgljet {
                 .map_err(|e| Error::input(format!("SGLJET at {}: {}", amb.at(i), e.0)))?;
             let fstar = ax.freqs_star(amb.sound_speed[i]);
             let scale = ax.engines * pressure_scale(&amb, i).powi(2);
+            let mut at = JetAtTime::new(&s, &fstar, radius_star);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
-                let p = jet_mixing_msp_star(&s, th, &fstar, radius_star, &mut out);
-                spectra.set(i, k, &p, scale);
+                spectra.set(i, k, at.msp_star(th, &mut out), scale);
             }
             spectra.end_time(i, scale);
         }
