@@ -141,27 +141,35 @@ pub fn combustion_power_star(s: &CombustorState) -> f64 {
 
 struct Tables {
     directivity: Grid,
+    /// Table II's values with ANOPP's 170° value.
+    directivity_anopp: Vec<f64>,
     spectrum: Grid,
 }
 
 fn tables() -> &'static Tables {
     static T: OnceLock<Tables> = OnceLock::new();
-    T.get_or_init(|| Tables {
-        directivity: data_grid!("combustion_directivity.csv", &["theta_deg"], "log10_d"),
-        spectrum: data_grid!("combustion_spectrum.csv", &["log10_f_over_fp"], "log10_s"),
+    T.get_or_init(|| {
+        let directivity = data_grid!("combustion_directivity.csv", &["theta_deg"], "log10_d");
+        let mut directivity_anopp = directivity.values.clone();
+        if let Some(i) = directivity.axes[0].iter().position(|&t| t == 170.0) {
+            directivity_anopp[i] = ANOPP_LOG10_D_170;
+        }
+        Tables {
+            directivity,
+            directivity_anopp,
+            spectrum: data_grid!("combustion_spectrum.csv", &["log10_f_over_fp"], "log10_s"),
+        }
     })
 }
 
 /// log10 D(θ), Table II (linear in θ, degrees).
 pub fn log10_directivity(theta_deg: f64, which: Directivity) -> f64 {
-    let g = &tables().directivity;
-    let mut ys = g.values.clone();
-    if which == Directivity::Anopp {
-        if let Some(i) = g.axes[0].iter().position(|&t| t == 170.0) {
-            ys[i] = ANOPP_LOG10_D_170;
-        }
-    }
-    interp1(&g.axes[0], &ys, theta_deg)
+    let t = tables();
+    let ys = match which {
+        Directivity::Anopp => &t.directivity_anopp,
+        Directivity::Published => &t.directivity.values,
+    };
+    interp1(&t.directivity.axes[0], ys, theta_deg)
 }
 
 /// log10 S(log10 f/f_p), Table III (linear, held at the ends).
@@ -194,6 +202,9 @@ pub fn combustion_msp_star(
     let base =
         pi_star / (4.0 * std::f64::consts::PI * radius_star * radius_star) * d / doppler.powi(4);
     let (lo, hi) = spectrum_range();
+    // Table III along its one axis: log10_spectrum's bits without its
+    // general corner walk per lookup.
+    let spectrum = tables().spectrum.along_last(&[]);
     freqs_hz
         .iter()
         .map(|&f| {
@@ -201,7 +212,7 @@ pub fn combustion_msp_star(
             if x < lo || x > hi {
                 *outside += 1;
             }
-            base * 10f64.powf(log10_spectrum(x))
+            base * 10f64.powf(spectrum.at(x))
         })
         .collect()
 }
@@ -235,6 +246,15 @@ mod tests {
         // Held at the ends outside Table III.
         assert_eq!(log10_spectrum(-3.0), -3.87);
         assert_eq!(log10_spectrum(3.0), -6.2);
+    }
+
+    #[test]
+    fn table_iii_along_its_axis_is_the_general_lookup() {
+        let along = tables().spectrum.along_last(&[]);
+        for k in -300..=300 {
+            let x = k as f64 * 0.00937;
+            assert_eq!(along.at(x).to_bits(), log10_spectrum(x).to_bits(), "{x}");
+        }
     }
 
     #[test]

@@ -617,28 +617,35 @@ impl Module for Afm {
         );
         // Each component at a source time and angle once, then its spectrum
         // band by band (the same values as component by component per cell).
+        // The calibration factor by angle and band (the same at every
+        // source time), and whether each component takes it.
+        let factors: Option<Vec<Vec<f64>>> = cal.as_ref().map(|c| {
+            s.thetas
+                .iter()
+                .map(|&th| c.iter().map(|(x, y)| interp1(x, y, th)).collect())
+                .collect()
+        });
+        let calibrated: Vec<bool> = s
+            .comps
+            .iter()
+            .map(|c| cal.is_some() && s.calibrate.contains(c))
+            .collect();
         let mut at = Vec::with_capacity(s.comps.len());
         for (it, (_, f)) in states.iter().enumerate() {
             for (ith, &th) in s.thetas.iter().enumerate() {
                 for (iph, &ph) in phis.iter().enumerate() {
                     at.clear();
                     at.extend(
-                        s.comps
-                            .iter()
-                            .map(|&c| (c, ComponentAt::new(c, &s.airframe, f, th, ph, radius))),
+                        s.comps.iter().zip(&calibrated).map(|(&c, &k)| {
+                            (k, ComponentAt::new(c, &s.airframe, f, th, ph, radius))
+                        }),
                     );
                     for (ib, band) in s.bands.iter().enumerate() {
-                        let factor = cal
-                            .as_ref()
-                            .map_or(1.0, |c| interp1(&c[ib].0, &c[ib].1, th));
+                        let factor = factors.as_ref().map_or(1.0, |fs| fs[ith][ib]);
                         let mut sum = 0.0;
-                        for (c, component) in &at {
+                        for (calibrated, component) in &at {
                             let v = component.msp_star(band.centre_hz);
-                            sum += if cal.is_some() && s.calibrate.contains(c) {
-                                v * factor
-                            } else {
-                                v
-                            };
+                            sum += if *calibrated { v * factor } else { v };
                         }
                         out.msp_pa2[[it, ib, ith, iph]] = msp_pa2(sum, f);
                     }
