@@ -248,11 +248,10 @@ pub fn jet_mixing_msp_star(
 }
 
 /// [`jet_mixing_msp_star`] at one jet state for one angle after another,
-/// with the same bits: Π* and D_j* are worked out once; the Strouhal
-/// numbers' logarithms are kept while ξ is the same (1 up to 120°); and
-/// 10^(−X/10) is kept while Table VI gives the same X in every band (it
-/// does not vary below 90°), so those angles cost a lookup per band and no
-/// power.
+/// with the same bits: Π* and D_j* are worked out once, and the Strouhal
+/// numbers' logarithms are kept while ξ is the same (1 up to 120°).
+/// (Table VI's rows are equal below 90°, but its interpolation between
+/// the 0° and 90° nodes does not give equal bits, so F is not shared.)
 pub struct JetAtTime<'a> {
     s: JetState,
     freqs_star: &'a [f64],
@@ -263,10 +262,6 @@ pub struct JetAtTime<'a> {
     /// The bits of ξ that `log10_s` is for.
     xi_bits: Option<u64>,
     log10_s: Vec<f64>,
-    /// X per band of the angle `f` was made for, and 10^(−X/10).
-    x: Vec<f64>,
-    x_new: Vec<f64>,
-    f: Option<Vec<f64>>,
     msp: Vec<f64>,
 }
 
@@ -281,9 +276,6 @@ impl<'a> JetAtTime<'a> {
             dj: (4.0 * s.area_star / std::f64::consts::PI).sqrt(),
             xi_bits: None,
             log10_s: Vec::new(),
-            x: Vec::new(),
-            x_new: Vec::new(),
-            f: None,
             msp: Vec::new(),
         }
     }
@@ -326,27 +318,14 @@ impl<'a> JetAtTime<'a> {
         let spectral = t
             .minus_10log10_f
             .along_last(&[theta_deg, s.total_temperature_star, lv]);
-        self.x_new.clear();
+        self.msp.clear();
         for &ls in &self.log10_s {
             if outside(&t.minus_10log10_f, 3, ls) {
                 out.strouhal += 1;
             }
-            self.x_new.push(spectral.at(ls));
+            let x = spectral.at(ls);
+            self.msp.push(base * 10f64.powf(-x / 10.0));
         }
-        let same = self.f.is_some()
-            && self.x.len() == self.x_new.len()
-            && self
-                .x
-                .iter()
-                .zip(&self.x_new)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
-        if !same {
-            std::mem::swap(&mut self.x, &mut self.x_new);
-            self.f = Some(self.x.iter().map(|&x| 10f64.powf(-x / 10.0)).collect());
-        }
-        let f = self.f.as_deref().unwrap_or(&[]);
-        self.msp.clear();
-        self.msp.extend(f.iter().map(|&f| base * f));
         &self.msp
     }
 }

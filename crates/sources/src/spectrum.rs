@@ -93,8 +93,14 @@ impl SourceSpectra {
                 &owned
             }
         };
-        if let Some(k) = msp_all.iter().position(|m| !m.is_finite() || *m < 0.0) {
-            return Err(bad(k, msp_all[k]));
+        // Not finite or negative (a NaN fails both comparisons); tested a
+        // block at a time without an exit per value, so that it vectorises.
+        let wrong = |m: f64| !(m >= 0.0 && m < f64::INFINITY);
+        for (j, block) in msp_all.chunks(256).enumerate() {
+            if block.iter().fold(false, |w, &m| w | wrong(m)) {
+                let k = j * 256 + block.iter().position(|&m| wrong(m)).unwrap_or(0);
+                return Err(bad(k, msp_all[k]));
+            }
         }
         // The floor as a reader of the dB form had it: what an interpolation
         // in dB sees of a silent grid point stays what it was.
@@ -146,6 +152,23 @@ impl SourceSpectra {
 mod tests {
     use super::*;
     use anopp_core::bands::noy_bands;
+
+    #[test]
+    fn a_non_finite_or_negative_value_is_refused_naming_its_cell() {
+        let times: Vec<f64> = (0..12).map(f64::from).collect();
+        let mut s = SourceSpectra::zeros(times, noy_bands(), vec![10.0, 20.0], vec![], 0.3);
+        s.msp_pa2.fill(1e-6);
+        assert!(s.to_table("t", -100.0).is_ok());
+        for bad in [f64::NAN, f64::INFINITY, -1e-9] {
+            // Value 7 × 48 + 5 × 2 + 1 = 347, in the second block: 160 Hz, θ = 20°.
+            let mut c = s.clone();
+            c.msp_pa2[[7, 5, 1, 0]] = bad;
+            let e = c.to_table("t", -100.0).unwrap_err().message;
+            assert!(e.contains("at t = 7 s, 160 Hz, θ = 20°"), "{e}");
+        }
+        s.msp_pa2[[0, 0, 0, 0]] = -0.0;
+        assert!(s.to_table("t", -100.0).is_ok());
+    }
 
     #[test]
     fn table_rows_follow_time_band_theta_and_levels_are_re_20_upa() {
