@@ -22,39 +22,43 @@ fn plain_csv(text: &str, origin: &str) -> Table {
     let bad = |line: usize, what: &str| -> ! {
         panic!("built-in table {origin}:{line}: {what}");
     };
-    let mut lines = text.lines();
-    let names: Vec<&str> = lines
-        .next()
-        .unwrap_or_else(|| bad(1, "no header"))
-        .split(',')
-        .map(str::trim)
-        .collect();
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-    let mut above: Vec<&[u8]> = vec![&[]; names.len()];
-    for (k, line) in lines.enumerate() {
-        let line = line.as_bytes().trim_ascii();
-        if line.is_empty() {
+    let (header, body) = text.split_once('\n').unwrap_or((text, ""));
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let ncol = names.len();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    let mut above: Vec<&[u8]> = vec![&[]; ncol];
+    let bytes = body.as_bytes();
+    let (mut c, mut start, mut line) = (0usize, 0usize, 2usize);
+    for i in 0..=bytes.len() {
+        let b = bytes.get(i).copied().unwrap_or(b'\n');
+        if b != b',' && b != b'\n' {
             continue;
         }
-        let mut n = 0;
-        for (c, cell) in line.split(|&b| b == b',').enumerate() {
-            let cell = cell.trim_ascii();
-            let Some(col) = cols.get_mut(c) else {
-                bad(k + 2, "more cells than columns")
-            };
-            let x = match col.last() {
-                Some(&x) if above[c] == cell => x,
-                _ => match std::str::from_utf8(cell).map(str::parse::<f64>) {
-                    Ok(Ok(x)) if x.is_finite() => x,
-                    _ => bad(k + 2, "expected a finite number"),
-                },
-            };
-            col.push(x);
-            above[c] = cell;
-            n += 1;
+        let cell = bytes[start..i].trim_ascii();
+        start = i + 1;
+        if b == b'\n' && c == 0 && cell.is_empty() {
+            line += 1;
+            continue;
         }
-        if n != names.len() {
-            bad(k + 2, "fewer cells than columns");
+        let Some(col) = cols.get_mut(c) else {
+            bad(line, "more cells than columns")
+        };
+        let x = match col.last() {
+            Some(&x) if above[c] == cell => x,
+            _ => match std::str::from_utf8(cell).map(str::parse::<f64>) {
+                Ok(Ok(x)) if x.is_finite() => x,
+                _ => bad(line, "expected a finite number"),
+            },
+        };
+        col.push(x);
+        above[c] = cell;
+        c += 1;
+        if b == b'\n' {
+            if c != ncol {
+                bad(line, "fewer cells than columns");
+            }
+            c = 0;
+            line += 1;
         }
     }
     let mut table = Table::new(origin);
