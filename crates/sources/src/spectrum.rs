@@ -95,7 +95,7 @@ impl SourceSpectra {
         };
         // Not finite or negative (a NaN fails both comparisons); tested a
         // block at a time without an exit per value, so that it vectorises.
-        let wrong = |m: f64| !(m >= 0.0 && m < f64::INFINITY);
+        let wrong = |m: f64| !(0.0..f64::INFINITY).contains(&m);
         for (j, block) in msp_all.chunks(256).enumerate() {
             if block.iter().fold(false, |w, &m| w | wrong(m)) {
                 let k = j * 256 + block.iter().position(|&m| wrong(m)).unwrap_or(0);
