@@ -430,6 +430,7 @@ impl ToneFilter {
 
     /// Calls `f(band index, weight)` for each band of non-zero weight, in
     /// band order: the pairs [`tone_band_weights`] returns.
+    #[inline]
     pub fn for_each(&self, f_hz: f64, mut f: impl FnMut(usize, f64)) {
         if !(f_hz.is_finite() && f_hz > 0.0) {
             return;
@@ -437,9 +438,14 @@ impl ToneFilter {
         let width = self.width;
         if width >= 1.0 {
             if self.sorted {
-                // lo ≤ f holds on a prefix, f < hi on a suffix.
+                // lo ≤ f holds on a prefix, f < hi on a suffix: the bands
+                // below the prefix's end down to the suffix's start (one,
+                // unless rounding makes neighbouring edges overlap).
                 let end = self.lo.partition_point(|&lo| lo <= f_hz);
-                let start = self.hi.partition_point(|&hi| hi <= f_hz);
+                let mut start = end;
+                while start > 0 && self.hi[start - 1] > f_hz {
+                    start -= 1;
+                }
                 for i in start..end {
                     f(i, 1.0);
                 }

@@ -347,3 +347,38 @@ fn distortion_and_igv_raise_levels_as_stated() {
     assert_eq!(cleanup_db(FlightCleanup::Takeoff, 3, 0.0), 0.0);
     assert_eq!(cleanup_db(FlightCleanup::None, 1, 0.0), 0.0);
 }
+
+#[test]
+fn tone_filter_finds_every_band_whose_edges_hold_the_tone() {
+    // The searches against trying every band (the definition), at band
+    // edges, centres and between, over the whole band range.
+    let bands = band_range(10.0, 20000.0).unwrap();
+    let filter = ToneFilter::new(&bands, 1.0);
+    let mut freqs: Vec<f64> = (0..4000).map(|k| 8.0 * 1.0019f64.powi(k)).collect();
+    for b in &bands {
+        let (lo, hi) = b.edges_hz();
+        freqs.extend([
+            lo,
+            hi,
+            b.centre_hz,
+            lo.next_down(),
+            hi.next_down(),
+            hi.next_up(),
+        ]);
+    }
+    freqs.extend([0.0, -1.0, f64::NAN, f64::INFINITY]);
+    for f in freqs {
+        let want: Vec<(usize, f64)> = bands
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| {
+                let (lo, hi) = b.edges_hz();
+                f.is_finite() && f > 0.0 && f >= lo && f < hi
+            })
+            .map(|(i, _)| (i, 1.0))
+            .collect();
+        let mut got = Vec::new();
+        filter.for_each(f, |i, w| got.push((i, w)));
+        assert_eq!(got, want, "{f}");
+    }
+}
