@@ -145,8 +145,11 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
     type Slot = Option<([u64; 4], (f64, f64))>;
     let mut memo: Vec<Slot> = vec![None; period.min(noise.rows())];
     let mut last_sv: Option<(u64, (f64, f64))> = None;
-    let mut out_level = Vec::with_capacity(level.len());
-    for r in 0..noise.rows() {
+    // S (and 10 lg S) of one row, through the slot memo.
+    let s_of_row = |r: usize,
+                    memo: &mut Vec<Slot>,
+                    last_sv: &mut Option<(u64, (f64, f64))>|
+     -> Result<(f64, f64)> {
         let n = rows.band_n[r];
         let grid = (n >= b_lo && n <= b_hi)
             .then(|| grid_of[(n - b_lo) as usize])
@@ -188,29 +191,75 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
             x[at + 1].to_bits(),
         ];
         let slot = &mut memo[r % period];
-        let (s_lin, s_db) = match slot {
+        Ok(match slot {
             Some((k, v)) if *k == key => *v,
             _ => {
                 let sv = grid.at_clamped(&x[..d]);
-                let v = match last_sv {
+                let v = match *last_sv {
                     Some((bits, v)) if bits == sv.to_bits() => v,
                     _ if sup.in_db => (10f64.powf(sv / 10.0), sv),
                     _ => (sv, 10.0 * sv.log10()),
                 };
-                last_sv = Some((sv.to_bits(), v));
+                *last_sv = Some((sv.to_bits(), v));
                 *slot = Some((key, v));
                 v
             }
-        };
-        out_level.push(if noise_db {
-            if s_lin > 0.0 {
-                (level[r] + s_db).max(SPL_FLOOR_DB)
-            } else {
-                SPL_FLOOR_DB
-            }
-        } else {
-            level[r] * s_lin
+        })
+    };
+    let n_rows = noise.rows();
+    let mut out_level = Vec::with_capacity(level.len());
+    // S of the last block of `period` rows, and what made it: the time
+    // brackets on every band's grid, when the block was one source time
+    // laid out as the first block (same bands and angles, bit for bit).
+    // A block with the same layout and brackets has every slot's key equal
+    // to the last block's, so the same S: it is reused whole.
+    let mut block_s: Vec<(f64, f64)> = vec![(0.0, 0.0); period.min(n_rows)];
+    let mut block_made_by: Option<Vec<(usize, u64)>> = None;
+    let same_bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    let mut start = 0;
+    while start < n_rows {
+        let end = (start + period).min(n_rows);
+        let laid_out_as_first = end - start == period
+            && (start == 0
+                || (rows.band_n[start..end] == rows.band_n[..period]
+                    && same_bits(&theta[start..end], &theta[..period])
+                    && phi.is_none_or(|p| same_bits(&p[start..end], &p[..period]))))
+            && time.is_none_or(|t| {
+                t[start..end]
+                    .iter()
+                    .all(|x| x.to_bits() == t[start].to_bits())
+            });
+        let made_by: Option<Vec<(usize, u64)>> = laid_out_as_first.then(|| match time {
+            Some(t) => sup
+                .by_band
+                .iter()
+                .map(|(_, g)| {
+                    let (i, w) = anopp_core::grid::bracket(&g.axes[0], t[start]);
+                    (i, w.to_bits())
+                })
+                .collect(),
+            None => Vec::new(),
         });
+        let reuse = made_by.is_some() && made_by == block_made_by;
+        if !reuse {
+            for r in start..end {
+                block_s[r - start] = s_of_row(r, &mut memo, &mut last_sv)?;
+            }
+            block_made_by = made_by;
+        }
+        let lv = &level[start..end];
+        if noise_db {
+            out_level.extend(lv.iter().zip(&block_s).map(|(l, (s_lin, s_db))| {
+                if *s_lin > 0.0 {
+                    (l + s_db).max(SPL_FLOOR_DB)
+                } else {
+                    SPL_FLOOR_DB
+                }
+            }));
+        } else {
+            out_level.extend(lv.iter().zip(&block_s).map(|(l, (s_lin, _))| l * s_lin));
+        }
+        start = end;
     }
     // The input's columns, the level column replaced (not copied first).
     let mut out_level = Some(out_level);
@@ -326,6 +375,46 @@ mod tests {
         let mut no_time = noise(true);
         no_time.columns.remove(0);
         assert!(suppress(&no_time, &s).is_err());
+    }
+
+    #[test]
+    fn repeated_blocks_get_the_suppression_of_their_own_time_and_angles() {
+        // S: −2 dB at t = 0 and 0 dB from t = 1 (held after), at 500 Hz;
+        // −4 dB at 1 kHz at every time. Blocks of (500, 1000 Hz) rows at
+        // t = 0 … 3, the last at other angles (S does not depend on θ here,
+        // the block must still be looked up, not reused).
+        let s = Table::new("s")
+            .with(Column::real(
+                "source_time",
+                Dim::Time,
+                vec![0.0, 1.0, 0.0, 1.0],
+            ))
+            .with(Column::real(
+                "band",
+                Dim::Frequency,
+                vec![500.0, 500.0, 1000.0, 1000.0],
+            ))
+            .with(Column::real("theta", Dim::Angle, vec![90.0; 4]))
+            .with(Column::real(
+                "suppression",
+                Dim::Decibel,
+                vec![-2.0, 0.0, -4.0, -4.0],
+            ));
+        let t = vec![0.0, 0.0, 1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 3.0];
+        let band = vec![
+            500.0, 1000.0, 500.0, 1000.0, 500.0, 1000.0, 500.0, 1000.0, 500.0,
+        ];
+        let theta = vec![30.0, 30.0, 30.0, 30.0, 30.0, 30.0, 60.0, 60.0, 60.0];
+        let noise = Table::new("noise")
+            .with(Column::real("source_time", Dim::Time, t))
+            .with(Column::real("band", Dim::Frequency, band))
+            .with(Column::real("theta", Dim::Angle, theta))
+            .with(Column::real("spl", Dim::Decibel, vec![100.0; 9]));
+        let out = suppress(&noise, &s).unwrap();
+        assert_eq!(
+            out.real("spl_db").unwrap(),
+            &[98.0, 96.0, 100.0, 96.0, 100.0, 96.0, 100.0, 96.0, 100.0]
+        );
     }
 
     #[test]
