@@ -26,8 +26,35 @@ pub fn read_csv(path: &Path, skip_rows: usize) -> Result<Table> {
             e.as_bytes()[good.len()]
         ))
     })?;
-    parse_csv(&text, &path.display().to_string(), skip_rows)
+    // A deck that LOADs one file several times (the flight path and the
+    // source variables from one trajectory file) parses it once: a table
+    // read from the same path, with the same rows skipped and the same
+    // bytes, is the table parsed before.
+    let key = (path.to_path_buf(), skip_rows);
+    let memo = PARSED.get_or_init(Default::default);
+    if let Ok(m) = memo.lock() {
+        if let Some((_, _, t)) = m.iter().find(|(k, b, _)| *k == key && *b == text) {
+            return Ok(t.clone());
+        }
+    }
+    let table = parse_csv(&text, &path.display().to_string(), skip_rows)?;
+    if text.len() <= MEMO_MAX_BYTES {
+        if let Ok(mut m) = memo.lock() {
+            if m.len() >= MEMO_ENTRIES {
+                m.remove(0);
+            }
+            m.push((key, text, table.clone()));
+        }
+    }
+    Ok(table)
 }
+
+/// Tables [`read_csv`] parsed lately: (path, rows skipped), the file's
+/// text, the table. Small files only, a few of them.
+type Parsed = std::sync::Mutex<Vec<((std::path::PathBuf, usize), String, Table)>>;
+static PARSED: std::sync::OnceLock<Parsed> = std::sync::OnceLock::new();
+const MEMO_ENTRIES: usize = 8;
+const MEMO_MAX_BYTES: usize = 1 << 20;
 
 pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -57,10 +84,31 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             )));
         }
     }
+    // Most files hold numbers only: a first pass keeps the numbers alone.
+    // At the first cell that is not a number it gives up, and the second
+    // pass reads the file again keeping every cell's text. Both passes
+    // treat every cell as the other does up to there, so an error is the
+    // one the second pass alone would give.
+    let ncol = headers.len();
+    if let Some((numbers, lines)) = numbers_only(&mut reader, origin, &headers, skip_rows)? {
+        let mut table = Table::new(origin);
+        for (name, v) in headers.iter().zip(numbers) {
+            table.push(Column {
+                quantity: name.clone(),
+                dim: crate::units::Dim::None,
+                data: ColumnData::Real(v),
+            });
+        }
+        table.row_lines = Some(lines);
+        return Ok(table);
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(text.as_bytes());
     // Numbers are parsed as the records stream by; the raw bytes of every
     // cell are kept in one arena so that a column that turns out to hold
     // text keeps its cells verbatim (no per-cell allocation).
-    let ncol = headers.len();
     let mut numeric = vec![true; ncol];
     let mut numbers: Vec<Vec<f64>> = vec![Vec::new(); ncol];
     let mut arena: Vec<u8> = Vec::new();
@@ -94,14 +142,7 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
                     .and_then(|t| t.parse::<f64>().ok())
                 {
                     Some(x) if x.is_finite() => numbers[c].push(x),
-                    Some(_) => {
-                        return Err(Error::input(format!(
-                            "{origin}:{line}:{}: column `{}`: expected a finite number, found `{}`",
-                            c + 1,
-                            headers[c],
-                            String::from_utf8_lossy(v)
-                        )))
-                    }
+                    Some(_) => return Err(not_finite(origin, line, c, &headers[c], v)),
                     None => numeric[c] = false,
                 }
             }
@@ -131,6 +172,62 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
     }
     table.row_lines = Some(lines);
     Ok(table)
+}
+
+/// The first pass of [`parse_csv`]: every column's numbers and the rows'
+/// lines, or None at the first cell that is not a number. Records are
+/// read as text (checked as UTF-8 once per record, not per cell).
+#[allow(clippy::type_complexity)]
+fn numbers_only(
+    reader: &mut csv::Reader<&[u8]>,
+    origin: &str,
+    headers: &[String],
+    skip_rows: usize,
+) -> Result<Option<(Vec<Vec<f64>>, Vec<usize>)>> {
+    let ncol = headers.len();
+    let mut numbers: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    let mut lines = Vec::new();
+    let mut rec = csv::StringRecord::new();
+    let mut k = 0usize;
+    loop {
+        match reader.read_record(&mut rec) {
+            Ok(false) => break,
+            Ok(true) => {}
+            // Not UTF-8 cannot happen (the text is a str); any error is
+            // reported by the second pass, which reads bytes as before.
+            Err(_) => return Ok(None),
+        }
+        k += 1;
+        if k <= skip_rows {
+            continue;
+        }
+        if rec.iter().all(|v| trim(v).is_empty()) {
+            continue;
+        }
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        lines.push(line);
+        for (c, v) in rec.iter().enumerate() {
+            let v = trim(v);
+            match v.parse::<f64>() {
+                Ok(x) if x.is_finite() => numbers[c].push(x),
+                Ok(_) => return Err(not_finite(origin, line, c, &headers[c], v.as_bytes())),
+                Err(_) => return Ok(None),
+            }
+        }
+    }
+    Ok(Some((numbers, lines)))
+}
+
+fn not_finite(origin: &str, line: usize, c: usize, header: &str, v: &[u8]) -> Error {
+    Error::input(format!(
+        "{origin}:{line}:{}: column `{header}`: expected a finite number, found `{}`",
+        c + 1,
+        String::from_utf8_lossy(v)
+    ))
+}
+
+fn trim(v: &str) -> &str {
+    v.trim_matches(|c: char| c.is_ascii_whitespace())
 }
 
 /// ASCII whitespace trimmed from both ends (cheaper than csv's Trim::All,
@@ -280,6 +377,44 @@ mod tests {
         let t = parse_csv("a\n1\n2x\n", "f.csv", 0).unwrap();
         let e = t.real("a").unwrap_err();
         assert!(e.message.contains("line 3"), "{}", e.message);
+    }
+
+    #[test]
+    fn a_column_that_turns_to_text_late_keeps_its_cells_verbatim() {
+        // Numbers first, text on the last row: the cells as written.
+        let t = parse_csv("a,b\n1.50, 2\n 3e0 ,4\n\n x ,5\n", "f.csv", 0).unwrap();
+        assert_eq!(t.text("a").unwrap(), vec!["1.50", "3e0", "x"]);
+        assert_eq!(t.real("b").unwrap(), &[2.0, 4.0, 5.0]);
+        // Lines as csv counts them (a blank line is not counted), the same
+        // in both passes.
+        let numbers = parse_csv("b\n 2\n4\n\n5\n", "f.csv", 0).unwrap();
+        assert_eq!(t.row_lines, numbers.row_lines);
+        // A non-finite number before the text is refused where it is; one
+        // in a column already text is text.
+        let e = parse_csv("a,b\n1,inf\nx,2\n", "f.csv", 0).unwrap_err();
+        assert!(e.message.contains("f.csv:2:2"), "{}", e.message);
+        let t = parse_csv("a,b\nx,1\ninf,2\n", "f.csv", 0).unwrap();
+        assert_eq!(t.text("a").unwrap(), vec!["x", "inf"]);
+        // Skipped rows are skipped by both passes.
+        let t = parse_csv("a\nunits\n1\n2\n", "f.csv", 1).unwrap();
+        assert_eq!(t.real("a").unwrap(), &[1.0, 2.0]);
+        assert_eq!(t.row_lines, Some(vec![3, 4]));
+    }
+
+    #[test]
+    fn a_file_read_again_is_the_same_table_until_it_changes() {
+        let dir = std::env::temp_dir().join(format!("anopp-csvio-memo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("t.csv");
+        std::fs::write(&f, "a,b\n1,2\n3,4\n").unwrap();
+        let first = read_csv(&f, 0).unwrap();
+        assert_eq!(read_csv(&f, 0).unwrap(), first);
+        assert_eq!(read_csv(&f, 1).unwrap().real("a").unwrap(), &[3.0]);
+        std::fs::write(&f, "a,b\n5,6\n").unwrap();
+        assert_eq!(read_csv(&f, 0).unwrap().real("a").unwrap(), &[5.0]);
+        std::fs::write(&f, "a,b\n5,nan\n").unwrap();
+        assert!(read_csv(&f, 0).unwrap_err().message.contains("t.csv:2:2"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
