@@ -122,7 +122,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         let spl = t.real(schema::SPL_DB)?;
         // Rows come in runs of one spectrum: the previous row's band
         // number, names and spectrum are reused while they repeat.
-        let mut last_band = (u64::MAX, 0);
+        let mut last_band = super::BandNumbers::new();
         let mut last_names: Option<(usize, usize, usize)> = None; // (row, oi, ci)
         let mut run_key = None;
         let mut last_time = u64::MAX;

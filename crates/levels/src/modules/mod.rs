@@ -38,15 +38,28 @@ pub mod eff;
 pub mod lev;
 pub mod sum;
 
-/// The band number of row `r` of a spectra table, reusing the previous
-/// row's (`last`: the band's bits and number) while the band repeats.
+/// Band numbers of the `band_hz` values seen lately, by their bits: a
+/// spectra table repeats the same few bands in every spectrum. Direct
+/// mapped (a value that misses is worked out again, never wrong).
+pub(crate) struct BandNumbers([(u64, i32); 64]);
+
+impl BandNumbers {
+    pub(crate) fn new() -> BandNumbers {
+        // A NaN's bits: never a hit (a value that is not finite is looked up).
+        BandNumbers([(u64::MAX, 0); 64])
+    }
+}
+
+/// The band number of row `r` of a spectra table.
 pub(crate) fn row_band_number(
     t: &anopp_core::table::Table,
     band: &[f64],
     r: usize,
-    last: &mut (u64, i32),
+    seen: &mut BandNumbers,
 ) -> anopp_core::Result<i32> {
-    if band[r].to_bits() != last.0 {
+    let bits = band[r].to_bits();
+    let slot = &mut seen.0[(bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 58) as usize];
+    if slot.0 != bits || !band[r].is_finite() {
         let n = crate::bands::band_number(band[r]).ok_or_else(|| {
             anopp_core::Error::input(format!(
                 "{}: {}: {} Hz is not a 1/3-octave band",
@@ -55,11 +68,39 @@ pub(crate) fn row_band_number(
                 band[r]
             ))
         })?;
-        *last = (band[r].to_bits(), n);
+        *slot = (bits, n);
     }
-    Ok(last.1)
+    Ok(slot.1)
 }
 
 pub use eff::{eff_options, epnl_table, Eff, EFF_PARAMS};
 pub use lev::{levels_table, tone_method, Lev, LEV_PARAMS};
 pub use sum::Sum;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use anopp_core::table::{Column, Table};
+    use anopp_core::units::Dim;
+
+    #[test]
+    fn band_numbers_are_those_of_the_bands_and_a_bad_band_names_its_row() {
+        let band = vec![500.0, 1000.0, 500.0, 10000.0, 1000.0, 1100.0];
+        let t = Table::new("spectra").with(Column::real("band", Dim::Frequency, band.clone()));
+        let mut seen = BandNumbers::new();
+        for (r, b) in band.iter().enumerate().take(5) {
+            let n = row_band_number(&t, &band, r, &mut seen).unwrap();
+            assert_eq!(Some(n), crate::bands::band_number(*b), "{b} Hz");
+        }
+        let e = row_band_number(&t, &band, 5, &mut seen).unwrap_err();
+        assert!(
+            e.message
+                .contains("row 6: 1100 Hz is not a 1/3-octave band"),
+            "{}",
+            e.message
+        );
+        // A value that is not finite is looked up (and refused), never a hit.
+        let nan = [f64::from_bits(u64::MAX)];
+        assert!(row_band_number(&t, &nan, 0, &mut seen).is_err());
+    }
+}

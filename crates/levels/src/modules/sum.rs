@@ -67,7 +67,7 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
         );
         // Rows come in runs of one spectrum: the previous row's band
         // number, names and spectrum are reused while they repeat.
-        let mut last_band = (u64::MAX, 0);
+        let mut last_band = super::BandNumbers::new();
         let mut last_key: Option<(usize, (usize, usize), u64)> = None; // (row, key, time bits)
         let mut at: Option<&mut (f64, Spectrum)> = None;
         for r in 0..t.rows() {
