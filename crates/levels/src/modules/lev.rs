@@ -130,8 +130,14 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         let mut flush = |key: Option<(usize, usize, u64)>, run: &mut Vec<(i32, f64)>| {
             if let Some(key) = key {
                 let m: &mut BTreeMap<i32, f64> = spectra.entry(key).or_default();
-                for (n, v) in run.drain(..) {
-                    *m.entry(n).or_insert(0.0) += v;
+                if m.is_empty() && run.windows(2).all(|w| w[0].0 < w[1].0) {
+                    // A new spectrum with its bands in order (the usual
+                    // case), built at once, each value 0 + v as below.
+                    *m = run.drain(..).map(|(n, v)| (n, 0.0 + v)).collect();
+                } else {
+                    for (n, v) in run.drain(..) {
+                        *m.entry(n).or_insert(0.0) += v;
+                    }
                 }
             }
         };
