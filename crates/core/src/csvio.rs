@@ -137,10 +137,7 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             arena.extend_from_slice(v);
             spans.push((start, arena.len() as u32));
             if numeric[c] {
-                match std::str::from_utf8(v)
-                    .ok()
-                    .and_then(|t| t.parse::<f64>().ok())
-                {
+                match std::str::from_utf8(v).ok().and_then(|t| parse_f64(t).ok()) {
                     Some(x) if x.is_finite() => numbers[c].push(x),
                     Some(_) => return Err(not_finite(origin, line, c, &headers[c], v)),
                     None => numeric[c] = false,
@@ -208,7 +205,7 @@ fn numbers_only(
         lines.push(line);
         for (c, v) in rec.iter().enumerate() {
             let v = trim(v);
-            match v.parse::<f64>() {
+            match parse_f64(v) {
                 Ok(x) if x.is_finite() => numbers[c].push(x),
                 Ok(_) => return Err(not_finite(origin, line, c, &headers[c], v.as_bytes())),
                 Err(_) => return Ok(None),
@@ -216,6 +213,100 @@ fn numbers_only(
         }
     }
     Ok(Some((numbers, lines)))
+}
+
+/// `s.parse::<f64>()`, with the common short decimals (at most 19
+/// significant digits, a mantissa below 2^53, a power of ten within 10^±22)
+/// computed as one exact integer times or over an exact power of ten:
+/// one rounding, so the correctly rounded value, the bits std gives
+/// (Clinger's fast path, the one std tries first). Anything else, and
+/// every error, is std's.
+fn parse_f64(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    let b = s.as_bytes();
+    let mut i = 0;
+    let neg = match b.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let (mut m, mut digits, mut any) = (0u64, 0u32, false);
+    let mut exp10: i64 = 0;
+    while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+        if m != 0 || c != b'0' {
+            if digits == 19 {
+                return s.parse();
+            }
+            m = m * 10 + u64::from(c - b'0');
+            digits += 1;
+        }
+        any = true;
+        i += 1;
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+            if m != 0 || c != b'0' {
+                if digits == 19 {
+                    return s.parse();
+                }
+                m = m * 10 + u64::from(c - b'0');
+                digits += 1;
+            }
+            exp10 -= 1;
+            any = true;
+            i += 1;
+        }
+    }
+    if !any {
+        return s.parse();
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        let eneg = match b.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let (mut e, mut n) = (0i64, 0);
+        while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+            e = e * 10 + i64::from(c - b'0');
+            n += 1;
+            i += 1;
+            if n > 4 {
+                return s.parse();
+            }
+        }
+        if n == 0 {
+            return s.parse();
+        }
+        exp10 += if eneg { -e } else { e };
+    }
+    if i != b.len() || m >= 1 << 53 || !(-22..=22).contains(&exp10) {
+        return s.parse();
+    }
+    let x = m as f64;
+    let x = if exp10 >= 0 {
+        x * POW10[exp10 as usize]
+    } else {
+        x / POW10[(-exp10) as usize]
+    };
+    Ok(if neg { -x } else { x })
 }
 
 fn not_finite(origin: &str, line: usize, c: usize, header: &str, v: &[u8]) -> Error {
@@ -399,6 +490,91 @@ mod tests {
         let t = parse_csv("a\nunits\n1\n2\n", "f.csv", 1).unwrap();
         assert_eq!(t.real("a").unwrap(), &[1.0, 2.0]);
         assert_eq!(t.row_lines, Some(vec![3, 4]));
+    }
+
+    #[test]
+    fn numbers_parse_to_the_bits_std_gives() {
+        let same = |s: &str| match (parse_f64(s), s.parse::<f64>()) {
+            (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{s}"),
+            (Err(_), Err(_)) => {}
+            (a, b) => panic!("{s}: {a:?} against std's {b:?}"),
+        };
+        for s in [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "-0.000",
+            "1",
+            "-1",
+            "+1.5",
+            "1.",
+            ".5",
+            "-.5",
+            ".",
+            "-",
+            "+",
+            "",
+            "e5",
+            "1e",
+            "1e+",
+            "1e-",
+            "1e5",
+            "1E5",
+            "1e-5",
+            "1.5e+3",
+            "2.5E-22",
+            "3e22",
+            "3e23",
+            "1e-23",
+            "9007199254740991",
+            "9007199254740993",
+            "12345678901234567890",
+            "0.1",
+            "0.2",
+            "0.3",
+            "123.456",
+            "101325",
+            "288.15",
+            "1.7894e-5",
+            "00012.5000",
+            "1_0",
+            "0x10",
+            "inf",
+            "-inf",
+            "NaN",
+            "1e99999",
+            "1,5",
+            " 1",
+            "1 ",
+            "1e0000005",
+            "4.9406564584124654e-324",
+            "1.7976931348623157e308",
+            "0.000000000000000000000001",
+        ] {
+            same(s);
+        }
+        // Every printed form of many values (shortest, fixed, exponent),
+        // and decimals of every length from a simple generator.
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..20000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                same(&format!("{v}"));
+                same(&format!("{v:e}"));
+            }
+            let digits = (x % 20) as usize + 1;
+            let m = format!("{}", x >> 3);
+            let m = &m[..digits.min(m.len())];
+            let point = (x >> 40) as usize % (m.len() + 1);
+            let e = (x >> 50) as i64 % 30 - 15;
+            same(&format!("{}.{}", &m[..point], &m[point..]));
+            same(&format!("-{}.{}e{e}", &m[..point], &m[point..]));
+            same(&format!("{m}E{e}"));
+        }
     }
 
     #[test]
