@@ -271,14 +271,22 @@ impl Table {
                 )));
             }
             if let ColumnData::Real(v) = &c.data {
-                // A branch-free pass first (it vectorises); the position
-                // only when something is wrong.
-                const EXP: u64 = 0x7ff0_0000_0000_0000;
-                let finite = v.chunks(256).all(|ch| {
-                    ch.iter()
-                        .fold(0u64, |bad, x| bad | u64::from(x.to_bits() & EXP == EXP))
-                        == 0
-                });
+                // A branch-free pass first, the position only when
+                // something is wrong: x · 0 is ±0 for every finite x and NaN
+                // otherwise, summed in 8 independent lanes (SSE2 vectorises
+                // them; a 64-bit integer compare would need SSE4.1).
+                let mut acc = [0.0f64; 8];
+                let chunks = v.chunks_exact(8);
+                let rest = chunks.remainder();
+                for c in chunks {
+                    for (a, x) in acc.iter_mut().zip(c) {
+                        *a += x * 0.0;
+                    }
+                }
+                for (a, x) in acc.iter_mut().zip(rest) {
+                    *a += x * 0.0;
+                }
+                let finite = acc.iter().all(|a| *a == 0.0);
                 let bad = if finite {
                     None
                 } else {
@@ -369,6 +377,33 @@ mod tests {
         assert!(e.contains("`x` = NaN: expected a finite number"), "{e}");
         let e = t.finite_real("x", true).unwrap_err().message;
         assert!(e.contains("`x` = 0: expected a finite number > 0"), "{e}");
+    }
+
+    #[test]
+    fn validate_finds_every_non_finite_value_where_it_is() {
+        for n in [1usize, 7, 8, 9, 23, 64, 1000] {
+            for at in [0, n / 2, n - 1] {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut v: Vec<f64> = (0..n).map(|i| i as f64 * 1e300 - 5e300).collect();
+                    assert!(Table::new("t")
+                        .with(Column::real("x", Dim::None, v.clone()))
+                        .validate()
+                        .is_ok());
+                    v[at] = bad;
+                    let e = Table::new("t")
+                        .with(Column::real("x", Dim::None, v))
+                        .validate()
+                        .unwrap_err()
+                        .message;
+                    assert!(e.contains(&format!("at row {}", at + 1)), "{n} {at}: {e}");
+                }
+            }
+        }
+        let extremes = vec![f64::MAX, -f64::MAX, f64::MIN_POSITIVE, 5e-324, -0.0];
+        assert!(Table::new("t")
+            .with(Column::real("x", Dim::None, extremes))
+            .validate()
+            .is_ok());
     }
 
     #[test]
