@@ -26,8 +26,35 @@ pub fn read_csv(path: &Path, skip_rows: usize) -> Result<Table> {
             e.as_bytes()[good.len()]
         ))
     })?;
-    parse_csv(&text, &path.display().to_string(), skip_rows)
+    // A deck that LOADs one file several times (the flight path and the
+    // source variables from one trajectory file) parses it once: a table
+    // read from the same path, with the same rows skipped and the same
+    // bytes, is the table parsed before.
+    let key = (path.to_path_buf(), skip_rows);
+    let memo = PARSED.get_or_init(Default::default);
+    if let Ok(m) = memo.lock() {
+        if let Some((_, _, t)) = m.iter().find(|(k, b, _)| *k == key && *b == text) {
+            return Ok(t.clone());
+        }
+    }
+    let table = parse_csv(&text, &path.display().to_string(), skip_rows)?;
+    if text.len() <= MEMO_MAX_BYTES {
+        if let Ok(mut m) = memo.lock() {
+            if m.len() >= MEMO_ENTRIES {
+                m.remove(0);
+            }
+            m.push((key, text, table.clone()));
+        }
+    }
+    Ok(table)
 }
+
+/// Tables [`read_csv`] parsed lately: (path, rows skipped), the file's
+/// text, the table. Small files only, a few of them.
+type Parsed = std::sync::Mutex<Vec<((std::path::PathBuf, usize), String, Table)>>;
+static PARSED: std::sync::OnceLock<Parsed> = std::sync::OnceLock::new();
+const MEMO_ENTRIES: usize = 8;
+const MEMO_MAX_BYTES: usize = 1 << 20;
 
 pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -57,10 +84,31 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             )));
         }
     }
+    // Most files hold numbers only: a first pass keeps the numbers alone.
+    // At the first cell that is not a number it gives up, and the second
+    // pass reads the file again keeping every cell's text. Both passes
+    // treat every cell as the other does up to there, so an error is the
+    // one the second pass alone would give.
+    let ncol = headers.len();
+    if let Some((numbers, lines)) = numbers_only(&mut reader, origin, &headers, skip_rows)? {
+        let mut table = Table::new(origin);
+        for (name, v) in headers.iter().zip(numbers) {
+            table.push(Column {
+                quantity: name.clone(),
+                dim: crate::units::Dim::None,
+                data: ColumnData::Real(v),
+            });
+        }
+        table.row_lines = Some(lines);
+        return Ok(table);
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(text.as_bytes());
     // Numbers are parsed as the records stream by; the raw bytes of every
     // cell are kept in one arena so that a column that turns out to hold
     // text keeps its cells verbatim (no per-cell allocation).
-    let ncol = headers.len();
     let mut numeric = vec![true; ncol];
     let mut numbers: Vec<Vec<f64>> = vec![Vec::new(); ncol];
     let mut arena: Vec<u8> = Vec::new();
@@ -89,19 +137,9 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             arena.extend_from_slice(v);
             spans.push((start, arena.len() as u32));
             if numeric[c] {
-                match std::str::from_utf8(v)
-                    .ok()
-                    .and_then(|t| t.parse::<f64>().ok())
-                {
+                match std::str::from_utf8(v).ok().and_then(|t| parse_f64(t).ok()) {
                     Some(x) if x.is_finite() => numbers[c].push(x),
-                    Some(_) => {
-                        return Err(Error::input(format!(
-                            "{origin}:{line}:{}: column `{}`: expected a finite number, found `{}`",
-                            c + 1,
-                            headers[c],
-                            String::from_utf8_lossy(v)
-                        )))
-                    }
+                    Some(_) => return Err(not_finite(origin, line, c, &headers[c], v)),
                     None => numeric[c] = false,
                 }
             }
@@ -131,6 +169,156 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
     }
     table.row_lines = Some(lines);
     Ok(table)
+}
+
+/// The first pass of [`parse_csv`]: every column's numbers and the rows'
+/// lines, or None at the first cell that is not a number. Records are
+/// read as text (checked as UTF-8 once per record, not per cell).
+#[allow(clippy::type_complexity)]
+fn numbers_only(
+    reader: &mut csv::Reader<&[u8]>,
+    origin: &str,
+    headers: &[String],
+    skip_rows: usize,
+) -> Result<Option<(Vec<Vec<f64>>, Vec<usize>)>> {
+    let ncol = headers.len();
+    let mut numbers: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    let mut lines = Vec::new();
+    let mut rec = csv::StringRecord::new();
+    let mut k = 0usize;
+    loop {
+        match reader.read_record(&mut rec) {
+            Ok(false) => break,
+            Ok(true) => {}
+            // Not UTF-8 cannot happen (the text is a str); any error is
+            // reported by the second pass, which reads bytes as before.
+            Err(_) => return Ok(None),
+        }
+        k += 1;
+        if k <= skip_rows {
+            continue;
+        }
+        if rec.iter().all(|v| trim(v).is_empty()) {
+            continue;
+        }
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        lines.push(line);
+        for (c, v) in rec.iter().enumerate() {
+            let v = trim(v);
+            match parse_f64(v) {
+                Ok(x) if x.is_finite() => numbers[c].push(x),
+                Ok(_) => return Err(not_finite(origin, line, c, &headers[c], v.as_bytes())),
+                Err(_) => return Ok(None),
+            }
+        }
+    }
+    Ok(Some((numbers, lines)))
+}
+
+/// `s.parse::<f64>()`, with the common short decimals (at most 19
+/// significant digits, a mantissa below 2^53, a power of ten within 10^±22)
+/// computed as one exact integer times or over an exact power of ten:
+/// one rounding, so the correctly rounded value, the bits std gives
+/// (Clinger's fast path, the one std tries first). Anything else, and
+/// every error, is std's.
+fn parse_f64(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    let b = s.as_bytes();
+    let mut i = 0;
+    let neg = match b.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let (mut m, mut digits, mut any) = (0u64, 0u32, false);
+    let mut exp10: i64 = 0;
+    while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+        if m != 0 || c != b'0' {
+            if digits == 19 {
+                return s.parse();
+            }
+            m = m * 10 + u64::from(c - b'0');
+            digits += 1;
+        }
+        any = true;
+        i += 1;
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+            if m != 0 || c != b'0' {
+                if digits == 19 {
+                    return s.parse();
+                }
+                m = m * 10 + u64::from(c - b'0');
+                digits += 1;
+            }
+            exp10 -= 1;
+            any = true;
+            i += 1;
+        }
+    }
+    if !any {
+        return s.parse();
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        let eneg = match b.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let (mut e, mut n) = (0i64, 0);
+        while let Some(&c) = b.get(i).filter(|c| c.is_ascii_digit()) {
+            e = e * 10 + i64::from(c - b'0');
+            n += 1;
+            i += 1;
+            if n > 4 {
+                return s.parse();
+            }
+        }
+        if n == 0 {
+            return s.parse();
+        }
+        exp10 += if eneg { -e } else { e };
+    }
+    if i != b.len() || m >= 1 << 53 || !(-22..=22).contains(&exp10) {
+        return s.parse();
+    }
+    let x = m as f64;
+    let x = if exp10 >= 0 {
+        x * POW10[exp10 as usize]
+    } else {
+        x / POW10[(-exp10) as usize]
+    };
+    Ok(if neg { -x } else { x })
+}
+
+fn not_finite(origin: &str, line: usize, c: usize, header: &str, v: &[u8]) -> Error {
+    Error::input(format!(
+        "{origin}:{line}:{}: column `{header}`: expected a finite number, found `{}`",
+        c + 1,
+        String::from_utf8_lossy(v)
+    ))
+}
+
+fn trim(v: &str) -> &str {
+    v.trim_matches(|c: char| c.is_ascii_whitespace())
 }
 
 /// ASCII whitespace trimmed from both ends (cheaper than csv's Trim::All,
@@ -280,6 +468,129 @@ mod tests {
         let t = parse_csv("a\n1\n2x\n", "f.csv", 0).unwrap();
         let e = t.real("a").unwrap_err();
         assert!(e.message.contains("line 3"), "{}", e.message);
+    }
+
+    #[test]
+    fn a_column_that_turns_to_text_late_keeps_its_cells_verbatim() {
+        // Numbers first, text on the last row: the cells as written.
+        let t = parse_csv("a,b\n1.50, 2\n 3e0 ,4\n\n x ,5\n", "f.csv", 0).unwrap();
+        assert_eq!(t.text("a").unwrap(), vec!["1.50", "3e0", "x"]);
+        assert_eq!(t.real("b").unwrap(), &[2.0, 4.0, 5.0]);
+        // Lines as csv counts them (a blank line is not counted), the same
+        // in both passes.
+        let numbers = parse_csv("b\n 2\n4\n\n5\n", "f.csv", 0).unwrap();
+        assert_eq!(t.row_lines, numbers.row_lines);
+        // A non-finite number before the text is refused where it is; one
+        // in a column already text is text.
+        let e = parse_csv("a,b\n1,inf\nx,2\n", "f.csv", 0).unwrap_err();
+        assert!(e.message.contains("f.csv:2:2"), "{}", e.message);
+        let t = parse_csv("a,b\nx,1\ninf,2\n", "f.csv", 0).unwrap();
+        assert_eq!(t.text("a").unwrap(), vec!["x", "inf"]);
+        // Skipped rows are skipped by both passes.
+        let t = parse_csv("a\nunits\n1\n2\n", "f.csv", 1).unwrap();
+        assert_eq!(t.real("a").unwrap(), &[1.0, 2.0]);
+        assert_eq!(t.row_lines, Some(vec![3, 4]));
+    }
+
+    #[test]
+    fn numbers_parse_to_the_bits_std_gives() {
+        let same = |s: &str| match (parse_f64(s), s.parse::<f64>()) {
+            (Ok(a), Ok(b)) => assert_eq!(a.to_bits(), b.to_bits(), "{s}"),
+            (Err(_), Err(_)) => {}
+            (a, b) => panic!("{s}: {a:?} against std's {b:?}"),
+        };
+        for s in [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "-0.000",
+            "1",
+            "-1",
+            "+1.5",
+            "1.",
+            ".5",
+            "-.5",
+            ".",
+            "-",
+            "+",
+            "",
+            "e5",
+            "1e",
+            "1e+",
+            "1e-",
+            "1e5",
+            "1E5",
+            "1e-5",
+            "1.5e+3",
+            "2.5E-22",
+            "3e22",
+            "3e23",
+            "1e-23",
+            "9007199254740991",
+            "9007199254740993",
+            "12345678901234567890",
+            "0.1",
+            "0.2",
+            "0.3",
+            "123.456",
+            "101325",
+            "288.15",
+            "1.7894e-5",
+            "00012.5000",
+            "1_0",
+            "0x10",
+            "inf",
+            "-inf",
+            "NaN",
+            "1e99999",
+            "1,5",
+            " 1",
+            "1 ",
+            "1e0000005",
+            "4.9406564584124654e-324",
+            "1.7976931348623157e308",
+            "0.000000000000000000000001",
+        ] {
+            same(s);
+        }
+        // Every printed form of many values (shortest, fixed, exponent),
+        // and decimals of every length from a simple generator.
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..20000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                same(&format!("{v}"));
+                same(&format!("{v:e}"));
+            }
+            let digits = (x % 20) as usize + 1;
+            let m = format!("{}", x >> 3);
+            let m = &m[..digits.min(m.len())];
+            let point = (x >> 40) as usize % (m.len() + 1);
+            let e = (x >> 50) as i64 % 30 - 15;
+            same(&format!("{}.{}", &m[..point], &m[point..]));
+            same(&format!("-{}.{}e{e}", &m[..point], &m[point..]));
+            same(&format!("{m}E{e}"));
+        }
+    }
+
+    #[test]
+    fn a_file_read_again_is_the_same_table_until_it_changes() {
+        let dir = std::env::temp_dir().join(format!("anopp-csvio-memo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("t.csv");
+        std::fs::write(&f, "a,b\n1,2\n3,4\n").unwrap();
+        let first = read_csv(&f, 0).unwrap();
+        assert_eq!(read_csv(&f, 0).unwrap(), first);
+        assert_eq!(read_csv(&f, 1).unwrap().real("a").unwrap(), &[3.0]);
+        std::fs::write(&f, "a,b\n5,6\n").unwrap();
+        assert_eq!(read_csv(&f, 0).unwrap().real("a").unwrap(), &[5.0]);
+        std::fs::write(&f, "a,b\n5,nan\n").unwrap();
+        assert!(read_csv(&f, 0).unwrap_err().message.contains("t.csv:2:2"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

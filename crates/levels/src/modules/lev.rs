@@ -122,7 +122,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         let spl = t.real(schema::SPL_DB)?;
         // Rows come in runs of one spectrum: the previous row's band
         // number, names and spectrum are reused while they repeat.
-        let mut last_band = (u64::MAX, 0);
+        let mut last_band = super::BandNumbers::new();
         let mut last_names: Option<(usize, usize, usize)> = None; // (row, oi, ci)
         let mut run_key = None;
         let mut last_time = u64::MAX;
@@ -130,8 +130,14 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         let mut flush = |key: Option<(usize, usize, u64)>, run: &mut Vec<(i32, f64)>| {
             if let Some(key) = key {
                 let m: &mut BTreeMap<i32, f64> = spectra.entry(key).or_default();
-                for (n, v) in run.drain(..) {
-                    *m.entry(n).or_insert(0.0) += v;
+                if m.is_empty() && run.windows(2).all(|w| w[0].0 < w[1].0) {
+                    // A new spectrum with its bands in order (the usual
+                    // case), built at once, each value 0 + v as below.
+                    *m = run.drain(..).map(|(n, v)| (n, 0.0 + v)).collect();
+                } else {
+                    for (n, v) in run.drain(..) {
+                        *m.entry(n).or_insert(0.0) += v;
+                    }
                 }
             }
         };
