@@ -15,7 +15,7 @@ use crate::deck::Deck;
 /// Every module the deck can name, in manual order.
 pub fn registry() -> Vec<&'static dyn Module> {
     vec![
-        &anopp_core::load::Load,
+        &anopp_core::modules::load::Load,
         &atmosphere::Atm,
         &propagation::Geo,
         &trajectory::Fli,
@@ -766,7 +766,7 @@ mod tests {
     #[test]
     fn waves_follow_reads_rewrites_and_earlier_readers() {
         let step = |reads: &[&str], writes: &[&str]| Step {
-            module: &anopp_core::load::Load,
+            module: &anopp_core::modules::load::Load,
             location: Default::default(),
             params: Params::default(),
             label: String::new(),

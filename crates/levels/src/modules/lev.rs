@@ -104,7 +104,7 @@ fn index_of(order: &mut Vec<String>, name: &str) -> usize {
     }
 }
 
-/// Levels of every (observer, [component,] time) spectrum of the summed
+/// Levels of every (observer, \[component,\] time) spectrum of the summed
 /// tables.
 pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
     let mut observer_order: Vec<String> = Vec::new();
