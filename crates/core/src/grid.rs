@@ -79,7 +79,13 @@ pub fn node_index(axis: &[f64], x: f64) -> usize {
 /// first): the row a step (hold-the-last-value) table gives at `x`, e.g.
 /// a power setting that holds from its time until the next row's.
 pub fn step_index(axis: &[f64], x: f64) -> usize {
-    axis.partition_point(|&a| a <= x).saturating_sub(1)
+    count_at_or_below(axis, x).saturating_sub(1)
+}
+
+/// How many values of a sorted axis are at or below `x` (0 before the
+/// first, all after the last), e.g. the band edges a frequency has passed.
+pub fn count_at_or_below(axis: &[f64], x: f64) -> usize {
+    axis.partition_point(|&a| a <= x)
 }
 
 /// Bracketing index and weight of `x` on a sorted axis: value =

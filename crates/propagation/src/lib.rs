@@ -17,6 +17,7 @@ pub mod pro;
 pub mod shielding;
 pub mod source_range;
 pub mod source_table;
+pub mod subbands;
 pub mod sup;
 pub mod tones;
 pub mod vmath;

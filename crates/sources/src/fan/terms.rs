@@ -441,7 +441,7 @@ impl ToneFilter {
                 // lo ≤ f holds on a prefix, f < hi on a suffix: the bands
                 // below the prefix's end down to the suffix's start (one,
                 // unless rounding makes neighbouring edges overlap).
-                let end = self.lo.partition_point(|&lo| lo <= f_hz);
+                let end = anopp_core::grid::count_at_or_below(&self.lo, f_hz);
                 let mut start = end;
                 while start > 0 && self.hi[start - 1] > f_hz {
                     start -= 1;
