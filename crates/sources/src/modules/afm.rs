@@ -552,7 +552,7 @@ impl Afm {
          θ from the flight direction, φ = 0 below. No noise at M = 0 (written −100 dB). An optional calibration \
          table (band, θ, linear factor) applies to the `calibrate` components. Input: ANP's airframe parameters \
          or a trajectory's flight state; geometry as keys. Output in the source-table form PRO reads, with phi_deg \
-         when `azimuths` is given. Departures and sources: crates/sources/src/airframe.rs.",
+         when `azimuths` is given. Departures and sources: crates/sources/src/airframe/mod.rs.",
         params: PARAMS,
         inputs: INPUTS,
         outputs: OUTPUTS,
