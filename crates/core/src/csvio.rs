@@ -122,14 +122,10 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             Ok(true) => {}
             Err(e) => return Err(csv_error(origin, e)),
         }
-        k += 1;
-        if k <= skip_rows {
+        let blank = rec.iter().all(|v| trim_bytes(v).is_empty());
+        let Some(line) = data_line(&mut k, skip_rows, blank, rec.position()) else {
             continue;
-        }
-        if rec.iter().all(|v| trim_bytes(v).is_empty()) {
-            continue;
-        }
-        let line = rec.position().map_or(0, |p| p.line() as usize);
+        };
         lines.push(line);
         for (c, v) in rec.iter().enumerate() {
             let v = trim_bytes(v);
@@ -194,14 +190,10 @@ fn numbers_only(
             // reported by the second pass, which reads bytes as before.
             Err(_) => return Ok(None),
         }
-        k += 1;
-        if k <= skip_rows {
+        let blank = rec.iter().all(|v| trim(v).is_empty());
+        let Some(line) = data_line(&mut k, skip_rows, blank, rec.position()) else {
             continue;
-        }
-        if rec.iter().all(|v| trim(v).is_empty()) {
-            continue;
-        }
-        let line = rec.position().map_or(0, |p| p.line() as usize);
+        };
         lines.push(line);
         for (c, v) in rec.iter().enumerate() {
             let v = trim(v);
@@ -436,6 +428,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&tmp);
         Error::run(format!("{}: cannot rename into place: {e}", path.display()))
     })
+}
+
+/// The line of the k-th record (counted in `k`) when it is a data row:
+/// not one of the first `skip_rows` records and not blank.
+fn data_line(
+    k: &mut usize,
+    skip_rows: usize,
+    blank: bool,
+    position: Option<&csv::Position>,
+) -> Option<usize> {
+    *k += 1;
+    if *k <= skip_rows || blank {
+        return None;
+    }
+    Some(position.map_or(0, |p| p.line() as usize))
 }
 
 #[cfg(test)]

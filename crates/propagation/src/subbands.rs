@@ -121,13 +121,7 @@ fn split_with<const FAST: bool>(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
         // u^((h−m−1)/N_b) = (u^(1/N_b))^(h−m−1): one root per slope (each
         // shared by the two bands it joins), then each integer power once
         // (the inner loop of every footprint).
-        let (ur, vr) = if k == 1 {
-            (1.0, 1.0)
-        } else {
-            let u = if i > 0 { roots[i - 1] } else { roots[0] };
-            let v = if i + 1 < k { roots[i] } else { roots[k - 2] };
-            (u, v)
-        };
+        let (ur, vr) = neighbour_roots(roots, i, k);
         let mut a = 1.0;
         for h in 1..=m {
             let (x, y) = (powi(ur, h - m - 1), powi(vr, h));
@@ -162,8 +156,7 @@ fn split_subbands_powi(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
             .map(|w| slope(w[0], w[1]).powf(1.0 / nbf))
             .collect()
     };
-    for i in 0..k {
-        let p = msp[i];
+    for (i, &p) in msp.iter().enumerate() {
         if nb == 1 || p <= 0.0 {
             out.extend(std::iter::repeat_n(if nb == 1 { p } else { 0.0 }, nb));
             continue;
@@ -171,13 +164,7 @@ fn split_subbands_powi(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
         // u^((h−m−1)/N_b) = (u^(1/N_b))^(h−m−1): one root per slope (each
         // shared by the two bands it joins), then integer powers (the inner
         // loop of every footprint).
-        let (ur, vr) = if k == 1 {
-            (1.0, 1.0)
-        } else {
-            let u = if i > 0 { roots[i - 1] } else { roots[0] };
-            let v = if i + 1 < k { roots[i] } else { roots[k - 2] };
-            (u, v)
-        };
+        let (ur, vr) = neighbour_roots(&roots, i, k);
         let mut a = 1.0;
         for h in 1..=m {
             a += powi(ur, h - m - 1) + powi(vr, h);
@@ -193,6 +180,18 @@ fn split_subbands_powi(msp: &[f64], nb: usize, out: &mut Vec<f64>) {
             });
         }
     }
+}
+
+/// The slope roots below and above band `i` of `k` (the end bands take
+/// their one neighbour's; a single band is flat).
+#[inline(always)]
+fn neighbour_roots(roots: &[f64], i: usize, k: usize) -> (f64, f64) {
+    if k == 1 {
+        return (1.0, 1.0);
+    }
+    let u = if i > 0 { roots[i - 1] } else { roots[0] };
+    let v = if i + 1 < k { roots[i] } else { roots[k - 2] };
+    (u, v)
 }
 
 #[cfg(test)]
