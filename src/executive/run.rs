@@ -1,9 +1,11 @@
-//! Running a plan: the steps in waves of independent steps (see [`waves`]),
-//! each step's outputs checked as they enter the data base, warnings and
+//! Running a plan: each step as soon as the steps it depends on have
+//! finished (see [`dependencies`]), each step's outputs checked as they enter the data base, warnings and
 //! the first failure in deck order.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::Instant;
 
 use anopp_core::module::Context;
 use anopp_core::{Error, Result, Table};
@@ -34,43 +36,44 @@ struct Outcome {
     staged: Vec<(String, PathBuf)>,
 }
 
-/// Each step's wave: one after the latest wave of the earlier steps it
-/// depends on, those that produce a table it reads or a name it produces,
-/// and those that read a name it produces (they must see the old table).
-/// Steps of one wave read only tables of earlier waves.
-fn waves(steps: &[Step]) -> Vec<usize> {
-    let mut wave = vec![0usize; steps.len()];
-    for (i, si) in steps.iter().enumerate() {
-        let reads: BTreeSet<&str> = si
-            .input_names
-            .values()
-            .flatten()
-            .map(String::as_str)
-            .collect();
-        let writes: BTreeSet<&str> = si.output_names.values().map(String::as_str).collect();
-        for (j, sj) in steps[..i].iter().enumerate() {
-            let depends = sj
-                .output_names
+/// The earlier steps each step must wait for: those that produce a table
+/// it reads or a name it produces, and those that read a name it produces
+/// (they must see the old table). A step whose dependencies have finished
+/// sees exactly the tables it would see in deck order.
+fn dependencies(steps: &[Step]) -> Vec<Vec<usize>> {
+    steps
+        .iter()
+        .enumerate()
+        .map(|(i, si)| {
+            let reads: BTreeSet<&str> = si
+                .input_names
                 .values()
-                .any(|o| reads.contains(o.as_str()) || writes.contains(o.as_str()))
-                || sj
-                    .input_names
-                    .values()
-                    .flatten()
-                    .any(|r| writes.contains(r.as_str()));
-            if depends {
-                wave[i] = wave[i].max(wave[j] + 1);
-            }
-        }
-    }
-    wave
+                .flatten()
+                .map(String::as_str)
+                .collect();
+            let writes: BTreeSet<&str> = si.output_names.values().map(String::as_str).collect();
+            (0..i)
+                .filter(|&j| {
+                    let sj = &steps[j];
+                    sj.output_names
+                        .values()
+                        .any(|o| reads.contains(o.as_str()) || writes.contains(o.as_str()))
+                        || sj
+                            .input_names
+                            .values()
+                            .flatten()
+                            .any(|r| writes.contains(r.as_str()))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Run one step on the store as it is (its inputs are there).
 fn run_step(
     plan: &Plan,
     step: &Step,
-    store: &BTreeMap<String, Table>,
+    store: &BTreeMap<String, Arc<Table>>,
     read_later: &BTreeSet<&str>,
     threads: usize,
     progress: bool,
@@ -161,10 +164,14 @@ fn check_output(plan: &Plan, step: &Step, name: &str, table: &Table) -> Result<(
 
 /// Run the planned steps; tables stay in memory. Steps that do not depend
 /// on each other (the source modules of an aircraft, the propagation of
-/// its components) run at the same time, in waves (see [`waves`]); what a
+/// its components) run at the same time on `threads` workers, each as soon
+/// as the steps it depends on (see [`dependencies`]) have finished; what a
 /// run gives does not depend on it: every step sees the tables it would
 /// see in deck order, warnings are given in deck order, and a failure is
 /// that of the first failing step in deck order, as when run one by one.
+/// Inside a rayon worker (a sweep's case) the steps run one by one: the
+/// parallelism is the caller's. `ANOPP_TIMINGS=1` prints each step's start
+/// and wall time on stderr (a developer's aid; not part of the output).
 pub fn execute(
     plan: &Plan,
     threads: usize,
@@ -172,19 +179,9 @@ pub fn execute(
     out_dir: Option<&Path>,
     on_warning: &mut dyn FnMut(&str),
 ) -> Result<RunResult> {
-    use rayon::prelude::*;
-    let mut store: BTreeMap<String, Table> = BTreeMap::new();
-    let mut warnings = plan.warnings.clone();
-    let mut notes: Vec<String> = Vec::new();
-    let mut files: Vec<(String, String)> = Vec::new();
-    let mut staged: Vec<(String, PathBuf)> = Vec::new();
-    for w in &plan.warnings {
-        on_warning(w);
-    }
     let n = plan.steps.len();
     // Tables read after each step: by a later step, as written tables, by
     // the plots or by a sweep. Outputs outside it may be skipped.
-    let mut read_later: Vec<BTreeSet<&str>> = vec![BTreeSet::new(); n];
     let finally: BTreeSet<&str> = plan
         .written
         .iter()
@@ -192,103 +189,153 @@ pub fn execute(
         .map(String::as_str)
         .chain(["levels", "epnl", "received_spectra"])
         .collect();
+    let mut read_later: Vec<BTreeSet<&str>> = vec![BTreeSet::new(); n];
     let mut after = finally.clone();
     for (i, step) in plan.steps.iter().enumerate().rev() {
         read_later[i] = after.clone();
         after.extend(step.input_names.values().flatten().map(String::as_str));
     }
-    let wave = waves(&plan.steps);
-    let n_waves = wave.iter().max().map_or(0, |w| w + 1);
-    // Tables read after each wave; the others are dropped from the store,
-    // so that their memory is reused by the next steps instead of new pages.
-    let mut needed_after: Vec<BTreeSet<&str>> = vec![finally; n_waves];
-    for (i, step) in plan.steps.iter().enumerate() {
-        for needed in &mut needed_after[..wave[i]] {
-            needed.extend(step.input_names.values().flatten().map(String::as_str));
-        }
+    let deps = dependencies(&plan.steps);
+    let timings = std::env::var_os("ANOPP_TIMINGS").is_some_and(|v| v == "1");
+    let t0 = Instant::now();
+    let mut run = Progress {
+        plan,
+        finally,
+        store: BTreeMap::new(),
+        done: (0..n).map(|_| None).collect(),
+        finished: vec![false; n],
+        failed: None,
+        given: 0,
+        warnings: plan.warnings.clone(),
+        notes: Vec::new(),
+        files: Vec::new(),
+        staged: Vec::new(),
+    };
+    for w in &plan.warnings {
+        on_warning(w);
     }
-    let mut done: Vec<Option<Outcome>> = (0..n).map(|_| None).collect();
-    // The first failure in deck order: its step, its error, whether the
-    // step's warnings are given (a table check fails after the step ran).
-    let mut failed: Option<(usize, Error, bool)> = None;
-    let mut given = 0; // steps whose warnings have been given
-    for (w, needed) in needed_after.iter().enumerate() {
-        let now: Vec<usize> = (0..n)
-            .filter(|&i| wave[i] == w && failed.as_ref().is_none_or(|(f, _, _)| i < *f))
-            .collect();
-        let run = |&i: &usize| {
-            let r = run_step(
-                plan,
-                &plan.steps[i],
-                &store,
-                &read_later[i],
-                threads,
-                progress,
-                out_dir,
+    let step_run = |i: usize, store: &BTreeMap<String, Arc<Table>>| {
+        let start = t0.elapsed();
+        let r = run_step(
+            plan,
+            &plan.steps[i],
+            store,
+            &read_later[i],
+            threads,
+            progress,
+            out_dir,
+        );
+        if timings {
+            eprintln!(
+                "timing: step {} {} ({}): start {:.2} ms, {:.2} ms",
+                i + 1,
+                plan.steps[i].module.code(),
+                plan.steps[i].location,
+                start.as_secs_f64() * 1e3,
+                (t0.elapsed() - start).as_secs_f64() * 1e3
             );
-            (i, r)
-        };
-        // A module that streams files or shows a progress bar (FPT) runs
-        // alone: its file names are fixed, and it is parallel inside.
-        let alone = now.iter().any(|&i| plan.steps[i].module.code() == "FPT");
-        let ran: Vec<_> = if threads > 1 && now.len() > 1 && !alone {
-            now.par_iter().map(run).collect()
-        } else {
-            now.iter().map(run).collect()
-        };
-        for (i, r) in ran {
-            match r {
-                Ok(outcome) => {
-                    let step = &plan.steps[i];
-                    let bad = outcome
-                        .outputs
-                        .iter()
-                        .find_map(|(name, t)| check_output(plan, step, name, t).err());
-                    staged.extend(outcome.staged.iter().cloned());
-                    if let Some(e) = bad {
-                        if failed.as_ref().is_none_or(|(f, _, _)| i < *f) {
-                            failed = Some((i, e, true));
-                        }
-                    }
-                    done[i] = Some(outcome);
-                }
-                Err((e, st)) => {
-                    staged.extend(st);
-                    if failed.as_ref().is_none_or(|(f, _, _)| i < *f) {
-                        failed = Some((i, e, false));
-                    }
-                }
-            }
         }
-        // The tables of the wave, in deck order (a later step's table of
-        // the same name replaces an earlier one's, as in sequence).
-        for i in now {
-            if failed.as_ref().is_some_and(|(f, _, _)| i >= *f) {
-                continue;
-            }
-            if let Some(o) = done[i].as_mut() {
-                for (name, table) in std::mem::take(&mut o.outputs) {
-                    store.insert(name, table);
-                }
-            }
-        }
-        // Warnings (and notes, files) in deck order, as far as every
-        // step up to there has run.
-        while given < n && done[given].is_some() {
-            if failed.as_ref().is_some_and(|(f, _, _)| given >= *f) {
+        r
+    };
+    if threads <= 1 || n < 2 || rayon::current_thread_index().is_some() {
+        for i in 0..n {
+            if run.failed.is_some() {
                 break;
             }
-            let o = done[given].as_mut().expect("checked");
-            for w in &o.warnings {
-                on_warning(w);
-            }
-            warnings.append(&mut o.warnings);
-            notes.append(&mut o.notes);
-            files.append(&mut o.files);
-            given += 1;
+            let r = step_run(i, &run.store);
+            run.finish(i, r, on_warning);
         }
-        store.retain(|name, _| needed.contains(name.as_str()));
+    } else {
+        type Job = (usize, BTreeMap<String, Arc<Table>>);
+        let (job_tx, job_rx) = mpsc::channel::<Job>();
+        let job_rx = Mutex::new(job_rx);
+        let (res_tx, res_rx) = mpsc::channel();
+        std::thread::scope(|s| {
+            for _ in 0..threads.min(n) {
+                let res_tx = res_tx.clone();
+                let (job_rx, step_run) = (&job_rx, &step_run);
+                s.spawn(move || loop {
+                    let job = match job_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => break,
+                    };
+                    let Ok((i, view)) = job else { break };
+                    // run_step catches a module's panic; this one catches
+                    // the executive's own, so the dispatcher never waits
+                    // for a step that cannot finish.
+                    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        step_run(i, &view)
+                    }))
+                    .unwrap_or_else(|_| {
+                        Err((
+                            Error::run(format!(
+                                "{}: internal error in the executive; please report it with the deck",
+                                plan.steps[i].location
+                            )),
+                            Vec::new(),
+                        ))
+                    });
+                    drop(view);
+                    if res_tx.send((i, r)).is_err() {
+                        break;
+                    }
+                });
+            }
+            drop(res_tx);
+            let mut started = vec![false; n];
+            let mut running = 0usize;
+            // A module that streams files or shows a progress bar (FPT)
+            // runs alone: its file names are fixed, and it is parallel inside.
+            let alone = |i: usize| plan.steps[i].module.code() == "FPT";
+            let mut alone_running = false;
+            loop {
+                for i in 0..n {
+                    if running >= threads || alone_running {
+                        break;
+                    }
+                    let ready = !started[i]
+                        && run.failed.as_ref().is_none_or(|(f, _, _)| i < *f)
+                        && deps[i].iter().all(|&j| run.finished[j]);
+                    if !ready || (alone(i) && running > 0) {
+                        continue;
+                    }
+                    started[i] = true;
+                    running += 1;
+                    alone_running = alone(i);
+                    if job_tx.send((i, run.store.clone())).is_err() {
+                        break;
+                    }
+                }
+                if running == 0 {
+                    break;
+                }
+                let Ok((i, r)) = res_rx.recv() else { break };
+                running -= 1;
+                alone_running = false;
+                run.finish(i, r, on_warning);
+                // Tables nothing still to run reads leave the store, so
+                // that their memory is reused by the next steps.
+                let needed: BTreeSet<&str> = (0..n)
+                    .filter(|&k| !run.finished[k])
+                    .flat_map(|k| plan.steps[k].input_names.values().flatten())
+                    .map(String::as_str)
+                    .chain(run.finally.iter().copied())
+                    .collect();
+                run.store.retain(|name, _| needed.contains(name.as_str()));
+            }
+            drop(job_tx);
+        });
     }
+    let Progress {
+        store,
+        done,
+        failed,
+        warnings,
+        notes,
+        files,
+        staged,
+        ..
+    } = run;
     if let Some((f, e, give)) = failed {
         // Every step before the failing one has run: their warnings have
         // been given; a table check's failure comes after its own.
@@ -311,10 +358,14 @@ pub fn execute(
         staged.extend(o.staged.iter().cloned());
     }
     // Tables leave the run as they are shown (a source module's levels in
-    // dB): written, plotted, collected by a sweep.
+    // dB): written, plotted, collected by a sweep. Every step has finished:
+    // the store holds the only reference to each table.
     let store = store
         .into_iter()
-        .map(|(name, t)| (name, t.levels_in_db()))
+        .map(|(name, t)| {
+            let t = Arc::try_unwrap(t).unwrap_or_else(|t| (*t).clone());
+            (name, t.levels_in_db())
+        })
         .collect();
     Ok(RunResult {
         store,
@@ -325,13 +376,89 @@ pub fn execute(
     })
 }
 
+/// The state of a run as its steps finish, in whatever order they do.
+struct Progress<'p> {
+    plan: &'p Plan,
+    /// Tables read after the run (written, plotted, collected).
+    finally: BTreeSet<&'p str>,
+    store: BTreeMap<String, Arc<Table>>,
+    done: Vec<Option<Outcome>>,
+    finished: Vec<bool>,
+    /// The first failure in deck order: its step, its error, whether the
+    /// step's warnings are given (a table check fails after the step ran).
+    failed: Option<(usize, Error, bool)>,
+    /// Steps whose warnings have been given.
+    given: usize,
+    warnings: Vec<String>,
+    notes: Vec<String>,
+    files: Vec<(String, String)>,
+    staged: Vec<(String, PathBuf)>,
+}
+
+type StepResult = std::result::Result<Outcome, (Error, Vec<(String, PathBuf)>)>;
+
+impl Progress<'_> {
+    /// Step `i` has finished: its outputs checked and entered in the store
+    /// (unless an earlier step failed), warnings given in deck order as
+    /// far as every step up to there has finished.
+    fn finish(&mut self, i: usize, r: StepResult, on_warning: &mut dyn FnMut(&str)) {
+        self.finished[i] = true;
+        let before_failure = |failed: &Option<(usize, Error, bool)>, i: usize| {
+            failed.as_ref().is_none_or(|(f, _, _)| i < *f)
+        };
+        match r {
+            Ok(mut outcome) => {
+                let step = &self.plan.steps[i];
+                let bad = outcome
+                    .outputs
+                    .iter()
+                    .find_map(|(name, t)| check_output(self.plan, step, name, t).err());
+                self.staged.extend(outcome.staged.iter().cloned());
+                match bad {
+                    Some(e) if before_failure(&self.failed, i) => {
+                        self.failed = Some((i, e, true));
+                    }
+                    Some(_) => {}
+                    None if before_failure(&self.failed, i) => {
+                        for (name, table) in std::mem::take(&mut outcome.outputs) {
+                            self.store.insert(name, Arc::new(table));
+                        }
+                    }
+                    None => {}
+                }
+                self.done[i] = Some(outcome);
+            }
+            Err((e, st)) => {
+                self.staged.extend(st);
+                if before_failure(&self.failed, i) {
+                    self.failed = Some((i, e, false));
+                }
+            }
+        }
+        let n = self.done.len();
+        while self.given < n && self.done[self.given].is_some() {
+            if !before_failure(&self.failed, self.given) {
+                break;
+            }
+            let o = self.done[self.given].as_mut().expect("checked");
+            for w in &o.warnings {
+                on_warning(w);
+            }
+            self.warnings.append(&mut o.warnings);
+            self.notes.append(&mut o.notes);
+            self.files.append(&mut o.files);
+            self.given += 1;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use anopp_core::module::Params;
 
     #[test]
-    fn waves_follow_reads_rewrites_and_earlier_readers() {
+    fn dependencies_follow_reads_rewrites_and_earlier_readers() {
         let step = |reads: &[&str], writes: &[&str]| Step {
             module: &anopp_core::modules::load::Load,
             location: Default::default(),
@@ -358,6 +485,122 @@ mod tests {
             step(&[], &["e"]),         // 4: rewrites e after its producer
             step(&["c"], &["f"]),      // 2
         ];
-        assert_eq!(waves(&steps), vec![0, 0, 1, 1, 2, 3, 4, 2]);
+        let none: Vec<usize> = Vec::new();
+        assert_eq!(
+            dependencies(&steps),
+            vec![
+                none.clone(),
+                none,
+                vec![0],
+                vec![1],
+                vec![0, 2],
+                vec![0, 3, 4],
+                vec![5],
+                vec![2],
+            ]
+        );
+    }
+
+    /// A module that sleeps, warns, then fails (or not): for the order of
+    /// warnings and failures when steps finish out of deck order.
+    struct Timed {
+        ms: u64,
+        fail: bool,
+        word: &'static str,
+    }
+    const TIMED_INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
+        code: "TST",
+        title: "test",
+        section: "-",
+        summary: "test",
+        params: &[],
+        inputs: &[],
+        outputs: &[],
+    };
+    impl anopp_core::module::Module for Timed {
+        fn info(&self) -> &'static anopp_core::module::ModuleInfo {
+            &TIMED_INFO
+        }
+        fn run(&self, ctx: &mut Context) -> Result<()> {
+            std::thread::sleep(std::time::Duration::from_millis(self.ms));
+            ctx.warnings.push(format!("warning {}", self.word));
+            if self.fail {
+                return Err(Error::run(format!("failure {}", self.word)));
+            }
+            Ok(())
+        }
+    }
+    static SLOW_FAIL: Timed = Timed {
+        ms: 150,
+        fail: true,
+        word: "slow",
+    };
+    static FAST_FAIL: Timed = Timed {
+        ms: 0,
+        fail: true,
+        word: "fast",
+    };
+    static SLOW_OK: Timed = Timed {
+        ms: 150,
+        fail: false,
+        word: "first",
+    };
+    static FAST_OK: Timed = Timed {
+        ms: 0,
+        fail: false,
+        word: "second",
+    };
+
+    fn timed_plan(modules: [&'static Timed; 2]) -> Plan {
+        let dir = std::env::temp_dir().join(format!("anopp-exec-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("deck.toml");
+        std::fs::write(
+            &path,
+            "[[execute]]\nmodule = \"ATM\"\n\n[[execute]]\nmodule = \"ATM\"\noutput = \"b\"\n",
+        )
+        .unwrap();
+        let mut plan = crate::executive::plan(crate::deck::load(&path).unwrap()).unwrap();
+        for (step, m) in plan.steps.iter_mut().zip(modules) {
+            step.module = m;
+        }
+        plan
+    }
+
+    #[test]
+    fn steps_finishing_out_of_order_warn_and_fail_in_deck_order() {
+        // The second step finishes first; the run still reports as if the
+        // steps had run one by one, at any number of workers.
+        for threads in [1, 2, 4] {
+            let plan = timed_plan([&SLOW_OK, &FAST_OK]);
+            assert!(plan
+                .steps
+                .iter()
+                .all(|s| s.input_names.values().all(|v| v.is_empty())));
+            let mut seen = Vec::new();
+            execute(&plan, threads, false, None, &mut |w| {
+                seen.push(w.to_string())
+            })
+            .unwrap();
+            assert_eq!(
+                seen,
+                ["warning first", "warning second"],
+                "{threads} threads"
+            );
+
+            let plan = timed_plan([&SLOW_FAIL, &FAST_FAIL]);
+            let mut seen = Vec::new();
+            let e = execute(&plan, threads, false, None, &mut |w| {
+                seen.push(w.to_string())
+            })
+            .err()
+            .expect("fails");
+            assert!(
+                e.message.contains("failure slow"),
+                "{threads}: {}",
+                e.message
+            );
+            assert!(seen.is_empty(), "{threads}: {seen:?}");
+        }
     }
 }

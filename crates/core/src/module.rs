@@ -64,7 +64,9 @@ pub struct Context<'a> {
     /// Role → table names bound for this execution.
     pub input_names: BTreeMap<String, Vec<String>>,
     pub output_names: BTreeMap<String, String>,
-    pub store: &'a BTreeMap<String, Table>,
+    /// The data base as this step sees it: shared, so that steps running
+    /// at the same time each hold the tables they read.
+    pub store: &'a BTreeMap<String, std::sync::Arc<Table>>,
     pub outputs: Vec<(String, Table)>,
     /// Warnings: counted in the run's summary line and listed in the
     /// manifest's `warning_messages`.
@@ -114,7 +116,7 @@ impl<'a> Context<'a> {
                 .map(|n| {
                     store
                         .get_key_value(n)
-                        .map(|(k, t)| (k.as_str(), t))
+                        .map(|(k, t)| (k.as_str(), &**t))
                         .ok_or_else(|| {
                             Error::input(format!(
                                 "{}: no table named `{n}` in the data base",
@@ -212,6 +214,10 @@ pub fn run_standalone(
         .iter()
         .map(|s| (s.role.to_string(), s.default_name.to_string()))
         .collect();
+    let store: BTreeMap<String, std::sync::Arc<Table>> = store
+        .iter()
+        .map(|(k, t)| (k.clone(), std::sync::Arc::new(t.clone())))
+        .collect();
     let mut ctx = Context {
         params: &params,
         units,
@@ -219,7 +225,7 @@ pub fn run_standalone(
         label: format!("entry 1 ({})", module.code()),
         input_names,
         output_names,
-        store,
+        store: &store,
         outputs: Vec::new(),
         warnings,
         notes: Vec::new(),
