@@ -110,6 +110,7 @@ fn run_one(
     quiet: bool,
     plot: bool,
     shard: Option<(usize, usize)>,
+    exit_after: bool,
 ) -> Result<(usize, usize, usize, String), Error> {
     let d = deck::load(deck_path)?;
     if let Some(s) = sweep::parse(&d)? {
@@ -191,12 +192,20 @@ fn run_one(
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .count();
-    Ok((
+    let counts = (
         tables,
         written.len() - tables,
         result.warnings.len(),
         summary,
-    ))
+    );
+    if exit_after {
+        // The process ends after this deck: its tables go back to the OS
+        // at once instead of being freed row by row (2 % of a whole-
+        // aircraft run's instructions).
+        std::mem::forget(result);
+        std::mem::forget(plan);
+    }
+    Ok(counts)
 }
 
 fn main() -> ExitCode {
@@ -257,7 +266,13 @@ fn main() -> ExitCode {
             let results: Vec<_> = decks
                 .par_iter()
                 .zip(outs.par_iter())
-                .map(|(d, o)| (d, o, run_one(d, o, threads, quiet, plot, shard)))
+                .map(|(d, o)| {
+                    (
+                        d,
+                        o,
+                        run_one(d, o, threads, quiet, plot, shard, decks.len() == 1),
+                    )
+                })
                 .collect();
             let mut code = 0u8;
             for (d, o, r) in results {

@@ -336,7 +336,7 @@ fn merge_footprint(parts: &[Part], out: &Path) -> Result<usize> {
     }
     set_mode(Mode::Merge(map));
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let r = crate::run_one(&deck_path, out, threads, true, false, None);
+    let r = crate::run_one(&deck_path, out, threads, true, false, None, false);
     set_mode(Mode::Whole);
     r.map(|(n, ..)| n)
 }

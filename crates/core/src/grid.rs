@@ -267,7 +267,10 @@ impl Grid {
         let vals = table.real(value_col)?;
         let mut axes: Vec<Vec<f64>> = Vec::new();
         for c in &cols {
+            // Runs of one value (the slow axes of a long table) first: the
+            // sort then sees the few distinct values, not every row.
             let mut a: Vec<f64> = c.to_vec();
+            a.dedup_by(|x, y| x.to_bits() == y.to_bits());
             a.sort_by(f64::total_cmp);
             a.dedup();
             axes.push(a);
@@ -276,10 +279,22 @@ impl Grid {
         let n: usize = shape.iter().product();
         let mut values = vec![f64::NAN; n];
         let mut seen = vec![false; n];
+        // Each axis's node of the previous row: most rows repeat it or
+        // take the next one.
+        let mut last = vec![0usize; axes.len()];
         for r in 0..table.rows() {
             let mut flat = 0;
             for (k, a) in axes.iter().enumerate() {
-                let idx = node_index(a, cols[k][r]);
+                let x = cols[k][r];
+                let j = last[k];
+                let idx = if a.get(j).is_some_and(|&v| v == x) && (j == 0 || a[j - 1] < x) {
+                    j
+                } else if a.get(j + 1).is_some_and(|&v| v == x) && a[j] < x {
+                    j + 1
+                } else {
+                    node_index(a, x)
+                };
+                last[k] = idx;
                 flat = flat * shape[k] + idx;
             }
             if seen[flat] {
@@ -395,8 +410,16 @@ pub struct AlongLast<'a> {
 
 impl AlongLast<'_> {
     pub fn at(&self, x: f64) -> f64 {
-        let axis = &self.grid.axes[self.grid.axes.len() - 1];
-        let (i, w) = bracket(axis, x);
+        self.at_bracket(bracket(self.last_axis(), x))
+    }
+    /// The last axis, for callers that bracket a coordinate once and look
+    /// it up along several leading coordinates ([`AlongLast::at_bracket`]).
+    pub fn last_axis(&self) -> &[f64] {
+        &self.grid.axes[self.grid.axes.len() - 1]
+    }
+    /// [`AlongLast::at`] with `bracket(last_axis, x)` given: the same bits.
+    pub fn at_bracket(&self, (i, w): (usize, f64)) -> f64 {
+        let axis = self.last_axis();
         let mut sum = 0.0;
         for up in [false, true] {
             let node = if axis.len() < 2 {
@@ -593,6 +616,45 @@ mod tests {
             assert!(x.to_bits() == y.to_bits(), "{c}: {x} {y}");
         }
         assert_eq!(g1.along_last(&[]).at(0.25), 3.5);
+    }
+
+    /// Rows in any order, repeated axis values in runs or not, ±0: the
+    /// grid of the sorted rows.
+    #[test]
+    fn long_form_rows_in_any_order_give_one_grid() {
+        let rows = [
+            (2.0, 1.0, 6.0),
+            (-0.0, 0.5, 2.0),
+            (1.0, 0.5, 4.0),
+            (0.0, 1.0, 3.0),
+            (2.0, 0.5, 5.0),
+            (1.0, 1.0, 1.5),
+        ];
+        let table = |rows: &[(f64, f64, f64)]| {
+            Table::new("t")
+                .with(Column::real(
+                    "a",
+                    Dim::None,
+                    rows.iter().map(|r| r.0).collect(),
+                ))
+                .with(Column::real(
+                    "b",
+                    Dim::None,
+                    rows.iter().map(|r| r.1).collect(),
+                ))
+                .with(Column::real(
+                    "v",
+                    Dim::None,
+                    rows.iter().map(|r| r.2).collect(),
+                ))
+        };
+        let g = Grid::from_long(&table(&rows), &["a", "b"], "v").unwrap();
+        assert_eq!(g.axes, vec![vec![-0.0, 1.0, 2.0], vec![0.5, 1.0]]);
+        assert_eq!(g.values, vec![2.0, 3.0, 4.0, 1.5, 5.0, 6.0]);
+        let mut sorted = rows;
+        sorted.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        let h = Grid::from_long(&table(&sorted), &["a", "b"], "v").unwrap();
+        assert_eq!((g.axes, g.values), (h.axes, h.values));
     }
 
     #[test]

@@ -262,6 +262,8 @@ pub struct JetAtTime<'a> {
     /// The bits of ξ that `log10_s` is for.
     xi_bits: Option<u64>,
     log10_s: Vec<f64>,
+    /// Each log10 S bracketed on Table VI's Strouhal axis (kept with it).
+    brackets: Vec<(usize, f64)>,
     msp: Vec<f64>,
 }
 
@@ -276,6 +278,7 @@ impl<'a> JetAtTime<'a> {
             dj: (4.0 * s.area_star / std::f64::consts::PI).sqrt(),
             xi_bits: None,
             log10_s: Vec::new(),
+            brackets: Vec::new(),
             msp: Vec::new(),
         }
     }
@@ -312,6 +315,13 @@ impl<'a> JetAtTime<'a> {
                     .iter()
                     .map(|&f| (f * dj / (xi * (v - s.aircraft_mach))).log10()),
             );
+            let axis = &t.minus_10log10_f.axes[3];
+            self.brackets.clear();
+            self.brackets.extend(
+                self.log10_s
+                    .iter()
+                    .map(|&ls| anopp_core::grid::bracket(axis, ls)),
+            );
             self.xi_bits = Some(xi.to_bits());
         }
         // Table VI at this θ, T_t* and V*: only the Strouhal number varies.
@@ -319,11 +329,11 @@ impl<'a> JetAtTime<'a> {
             .minus_10log10_f
             .along_last(&[theta_deg, s.total_temperature_star, lv]);
         self.msp.clear();
-        for &ls in &self.log10_s {
+        for (&ls, &br) in self.log10_s.iter().zip(&self.brackets) {
             if outside(&t.minus_10log10_f, 3, ls) {
                 out.strouhal += 1;
             }
-            let x = spectral.at(ls);
+            let x = spectral.at_bracket(br);
             self.msp.push(base * 10f64.powf(-x / 10.0));
         }
         &self.msp
