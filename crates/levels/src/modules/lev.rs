@@ -1,6 +1,7 @@
 //! LEV as a deck module (manual 6.1); see [`super`] for the tables.
 
 use anopp_core::schema;
+use rayon::prelude::*;
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 
@@ -182,75 +183,94 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
             .then(a.1.cmp(&b.1))
             .then(times[&a.2].total_cmp(&times[&b.2]))
     });
-    let mut prepared: Option<PreparedBands> = None;
-    for key in keys {
-        let bands_map = &spectra[&key];
-        let bands_hz: Vec<f64> = bands_map
-            .keys()
-            .map(|&n| crate::bands::nominal_of(n).unwrap_or(0.0))
-            .collect();
-        let spl: Vec<f64> = bands_map
-            .values()
-            .map(|&ms| {
-                if ms > 0.0 {
-                    10.0 * ms.log10()
-                } else {
-                    f64::NEG_INFINITY
+    // Each spectrum's levels, on the run's workers in chunks of the
+    // histories; each chunk prepares its band set itself (the first error
+    // in key order is the one a single pass gives: a band set's first
+    // spectrum is checked in full wherever it falls).
+    let level_rows = |keys: &[(usize, usize, u64)]| -> Result<Vec<[f64; 8]>> {
+        let mut prepared: Option<PreparedBands> = None;
+        keys.iter()
+            .map(|key| {
+                let bands_map = &spectra[key];
+                let bands_hz: Vec<f64> = bands_map
+                    .keys()
+                    .map(|&n| crate::bands::nominal_of(n).unwrap_or(0.0))
+                    .collect();
+                let spl: Vec<f64> = bands_map
+                    .values()
+                    .map(|&ms| {
+                        if ms > 0.0 {
+                            10.0 * ms.log10()
+                        } else {
+                            f64::NEG_INFINITY
+                        }
+                    })
+                    .collect();
+                let time = times[&key.2];
+                // The band set is checked and prepared once while it
+                // repeats (it does for every spectrum of a history): then
+                // only the levels are checked, as `spectrum_levels` checks
+                // them.
+                let lv = match &prepared {
+                    Some(p) if p.bands_hz() == bands_hz.as_slice() => {
+                        crate::weighting::check_levels(bands_hz.len(), &spl)
+                            .and_then(|()| p.levels(&spl, method))
+                    }
+                    _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
+                        let p = prepared.insert(PreparedBands::new(&bands_hz)?);
+                        p.levels(&spl, method)
+                    }),
                 }
+                .map_err(|e| {
+                    Error::input(format!(
+                        "observer {}, time {time} s: {e}",
+                        observer_order[key.0]
+                    ))
+                })?;
+                let row = [
+                    time,
+                    lv.oaspl_db,
+                    lv.la_dba,
+                    lv.ld_dbd,
+                    lv.pnl_pndb,
+                    lv.pnlt_tpndb,
+                    lv.tone_correction_db,
+                    lv.tone_band_hz.unwrap_or(0.0),
+                ];
+                if let Some(i) = row.iter().position(|x| !x.is_finite()) {
+                    let what = [
+                        "time",
+                        "OASPL",
+                        "L_A",
+                        "L_D",
+                        "PNL",
+                        "PNLT",
+                        "C",
+                        "tone band",
+                    ][i];
+                    return Err(Error::input(format!(
+                        "observer {}, time {time} s: {what} is not finite (a spectrum with no energy in the bands it needs)",
+                        observer_order[key.0]
+                    )));
+                }
+                Ok(row)
             })
-            .collect();
-        let time = times[&key.2];
-        // The band set is checked and prepared once while it repeats (it
-        // does for every spectrum of a history): then only the levels are
-        // checked, as `spectrum_levels` checks them.
-        let lv = match &prepared {
-            Some(p) if p.bands_hz() == bands_hz.as_slice() => {
-                crate::weighting::check_levels(bands_hz.len(), &spl)
-                    .and_then(|()| p.levels(&spl, method))
+            .collect()
+    };
+    let chunk = keys
+        .len()
+        .div_ceil(4 * rayon::current_num_threads())
+        .max(64);
+    let chunks: Vec<Result<Vec<[f64; 8]>>> = keys.par_chunks(chunk).map(level_rows).collect();
+    for (rows, keys) in chunks.into_iter().zip(keys.chunks(chunk)) {
+        for (row, key) in rows?.into_iter().zip(keys) {
+            for (c, v) in cols.iter_mut().zip(row) {
+                c.push(v);
             }
-            _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
-                let p = prepared.insert(PreparedBands::new(&bands_hz)?);
-                p.levels(&spl, method)
-            }),
-        }
-        .map_err(|e| {
-            Error::input(format!(
-                "observer {}, time {time} s: {e}",
-                observer_order[key.0]
-            ))
-        })?;
-        let row = [
-            time,
-            lv.oaspl_db,
-            lv.la_dba,
-            lv.ld_dbd,
-            lv.pnl_pndb,
-            lv.pnlt_tpndb,
-            lv.tone_correction_db,
-            lv.tone_band_hz.unwrap_or(0.0),
-        ];
-        if let Some(i) = row.iter().position(|x| !x.is_finite()) {
-            let what = [
-                "time",
-                "OASPL",
-                "L_A",
-                "L_D",
-                "PNL",
-                "PNLT",
-                "C",
-                "tone band",
-            ][i];
-            return Err(Error::input(format!(
-                "observer {}, time {time} s: {what} is not finite (a spectrum with no energy in the bands it needs)",
-                observer_order[key.0]
-            )));
-        }
-        for (c, v) in cols.iter_mut().zip(row) {
-            c.push(v);
-        }
-        names.push(observer_order[key.0].clone());
-        if components.is_some() {
-            comp_names.push(component_order[key.1].clone());
+            names.push(observer_order[key.0].clone());
+            if components.is_some() {
+                comp_names.push(component_order[key.1].clone());
+            }
         }
     }
     let [time, oaspl, la, ld, pnl, pnlt, c, tb] = cols;

@@ -29,6 +29,7 @@
 //! names).
 
 use anopp_core::schema;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 use anopp_core::module::{Context, Module, ParamDefault, ParamKind, ParamSpec, Params, TableSlot};
@@ -180,6 +181,14 @@ fn band_frequencies(n: i32) -> (f64, f64) {
 }
 
 impl Rows {
+    fn append(&mut self, mut other: Rows) {
+        self.obs.append(&mut other.obs);
+        self.comp.append(&mut other.comp);
+        self.t.append(&mut other.t);
+        self.b.append(&mut other.b);
+        self.f.append(&mut other.f);
+        self.l.append(&mut other.l);
+    }
     fn push(&mut self, obs: &str, comp: &str, h: &History) {
         for (t, spec) in h {
             for (&n, &v) in spec {
@@ -242,20 +251,22 @@ impl Module for Sum {
                 ctx.params.where_("total")
             )));
         }
-        let mut rows = Rows::default();
-        for (c, per_obs) in cs.histories.iter().enumerate() {
-            for (o, h) in per_obs.iter().enumerate() {
-                rows.push(&cs.observers[o], &cs.components[c], h);
-            }
-        }
-        let mut warnings = Vec::new();
         // Summed in the order of the component names, so that the total's
         // bits do not depend on the order the tables are given in.
         let mut by_name: Vec<usize> = (0..cs.components.len()).collect();
         by_name.sort_by(|&a, &b| cs.components[a].cmp(&cs.components[b]));
-        for (o, name) in cs.observers.iter().enumerate() {
-            let hs: Vec<&History> = by_name.iter().map(|&c| &cs.histories[c][o]).collect();
-            let (h, outside) = total_history(&hs);
+        // Each observer's total, then every (component, observer) history
+        // and the totals as rows: independent, so on the run's workers,
+        // joined in this order.
+        let totals: Vec<(History, Vec<usize>)> = (0..cs.observers.len())
+            .into_par_iter()
+            .map(|o| {
+                let hs: Vec<&History> = by_name.iter().map(|&c| &cs.histories[c][o]).collect();
+                total_history(&hs)
+            })
+            .collect();
+        let mut warnings = Vec::new();
+        for (name, (h, outside)) in cs.observers.iter().zip(&totals) {
             for (k, n) in outside.iter().enumerate() {
                 if *n > 0 {
                     warnings.push(format!(
@@ -265,7 +276,31 @@ impl Module for Sum {
                     ));
                 }
             }
-            rows.push(name, &total, &h);
+        }
+        let histories: Vec<(&str, &str, &History)> = cs
+            .histories
+            .iter()
+            .enumerate()
+            .flat_map(|(c, per_obs)| per_obs.iter().enumerate().map(move |(o, h)| (o, c, h)))
+            .map(|(o, c, h)| (cs.observers[o].as_str(), cs.components[c].as_str(), h))
+            .chain(
+                cs.observers
+                    .iter()
+                    .zip(&totals)
+                    .map(|(name, (h, _))| (name.as_str(), total.as_str(), h)),
+            )
+            .collect();
+        let parts: Vec<Rows> = histories
+            .par_iter()
+            .map(|(obs, comp, h)| {
+                let mut r = Rows::default();
+                r.push(obs, comp, h);
+                r
+            })
+            .collect();
+        let mut rows = Rows::default();
+        for p in parts {
+            rows.append(p);
         }
         for w in warnings {
             ctx.warn(w);
