@@ -60,6 +60,15 @@
 //! # No flow, no noise
 //! At M∞ = 0 every component is zero (no NaN or infinity: S and δ* are not
 //! evaluated). The deck module writes zero as its floor level.
+//!
+//! # Powers of the Strouhal number
+//! The deck module evaluates S^p (trailing edge, slats, flaps) as
+//! k^p · f^p, S = f k, with f^p once per band for the run
+//! ([`BandPowers`], [`ComponentAt::msp_star_band`]): one `powf` per
+//! component and angle instead of one per band (AFM's instructions on the
+//! STCA deck halved). The two forms are equal but for rounding: ≤ 2.9e-15
+//! relative over every component, 10 Hz–20 kHz (tested), ≤ 2.5e-14 dB in
+//! the STCA decks' levels, EPNL unchanged to its printed digits.
 
 use std::f64::consts::PI;
 
@@ -189,10 +198,15 @@ impl TrailingEdgeSpectrum {
 
 /// a x⁴ (x^p + 0.5)⁻⁴: the trailing-edge and slat spectral shape.
 fn te_shape(a: f64, p: f64, x: f64) -> f64 {
+    te_shape_with(a, x, || x.powf(p))
+}
+
+/// a x⁴ (x^p + 0.5)⁻⁴ with x^p from `xp`.
+fn te_shape_with(a: f64, x: f64, xp: impl FnOnce() -> f64) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }
-    a * x.powi(4) / (x.powf(p) + 0.5).powi(4)
+    a * x.powi(4) / (xp() + 0.5).powi(4)
 }
 
 /// Trailing-edge spectral function F(S) (eqs 10–12).
@@ -212,6 +226,13 @@ pub fn slat_spectra(s: f64) -> (f64, f64) {
 
 /// Flap spectral function (eqs 17–18), continuous pieces.
 pub fn flap_spectrum(slots: u32, s: f64) -> f64 {
+    flap_spectrum_with(slots, s, || {
+        s.powf(if slots <= 2 { -0.55 } else { -0.0625 })
+    })
+}
+
+/// [`flap_spectrum`] with the middle piece's power of S from `sp`.
+fn flap_spectrum_with(slots: u32, s: f64, sp: impl FnOnce() -> f64) -> f64 {
     if s <= 0.0 {
         return 0.0;
     }
@@ -219,14 +240,14 @@ pub fn flap_spectrum(slots: u32, s: f64) -> f64 {
         if s < 2.0 {
             0.0480 * s
         } else if s <= 20.0 {
-            0.1406 * s.powf(-0.55)
+            0.1406 * sp()
         } else {
             216.49 * s.powi(-3)
         }
     } else if s < 2.0 {
         0.0257 * s
     } else if s <= 75.0 {
-        0.0536 * s.powf(-0.0625)
+        0.0536 * sp()
     } else {
         17078.0 * s.powi(-3)
     }
@@ -335,6 +356,33 @@ pub struct ComponentAt {
     scale: f64,
     /// 4π r_s*² (1 − M cos θ)⁴.
     den: f64,
+    /// The spectral shape's powers of the Strouhal number S = f k as k's
+    /// part (which of [`STROUHAL_EXPONENTS`], and c·k raised to it, for up
+    /// to two terms), f's part being a [`BandPowers`] entry: see
+    /// [`ComponentAt::msp_star_band`].
+    k_pow: Option<(usize, [f64; 2])>,
+}
+
+/// The exponents the spectral shapes raise S (or 10 S, 2.19 S) to:
+/// trailing edge conventional and delta (and slats), flaps of one or two
+/// slots and of three (eqs 10–13, 17–18).
+pub const STROUHAL_EXPONENTS: [f64; 4] = [1.5, 1.35, -0.55, -0.0625];
+
+/// f^p of a set of band frequencies for each of [`STROUHAL_EXPONENTS`],
+/// worked out once for a run.
+#[derive(Debug, Clone)]
+pub struct BandPowers {
+    centres: Vec<f64>,
+    pow: [Vec<f64>; 4],
+}
+
+impl BandPowers {
+    pub fn new(centres_hz: &[f64]) -> BandPowers {
+        BandPowers {
+            centres: centres_hz.to_vec(),
+            pow: STROUHAL_EXPONENTS.map(|p| centres_hz.iter().map(|f| f.powf(p)).collect()),
+        }
+    }
 }
 
 impl ComponentAt {
@@ -354,6 +402,7 @@ impl ComponentAt {
             mc: 0.0,
             scale: 0.0,
             den: 0.0,
+            k_pow: None,
         };
         if m <= 0.0 {
             return at;
@@ -439,7 +488,49 @@ impl ComponentAt {
         at.length = length;
         at.scale = scale;
         at.den = 4.0 * PI * rs * rs * doppler.powi(4);
+        // S = f k: the powers of k once here, those of f once per run.
+        let k = length * doppler / at.mc;
+        at.k_pow = match spectral {
+            Spectral::TrailingEdge(kind) => {
+                let (i, p) = match kind {
+                    TrailingEdgeSpectrum::Conventional => (0, 1.5),
+                    TrailingEdgeSpectrum::Delta => (1, 1.35),
+                };
+                Some((i, [(10.0 * k).powf(p), 0.0]))
+            }
+            Spectral::Slats => Some((0, [(10.0 * k).powf(1.5), (2.19 * k).powf(1.5)])),
+            Spectral::Flaps(slots) if slots <= 2 => Some((2, [k.powf(-0.55), 0.0])),
+            Spectral::Flaps(_) => Some((3, [k.powf(-0.0625), 0.0])),
+            _ => None,
+        };
         at
+    }
+
+    /// [`ComponentAt::msp_star`] at band `j` of `powers`: each power of
+    /// S = f k as k^p f^p, the two factors known beforehand (equal to the
+    /// power of the product to a few ulp: the bits differ from msp_star's,
+    /// the values by ≤ 1e-14 relative; tested). The gear's shapes are not
+    /// powers of S and take msp_star's path.
+    pub fn msp_star_band(&self, powers: &BandPowers, j: usize) -> f64 {
+        let f_hz = powers.centres[j];
+        let Some((i, kp)) = self.k_pow else {
+            return self.msp_star(f_hz);
+        };
+        let fp = powers.pow[i][j];
+        let s = f_hz * self.length * self.doppler / self.mc;
+        let power_dir_spec = match self.spectral {
+            Spectral::TrailingEdge(kind) => {
+                self.scale * te_shape_with(kind.constants().0, 10.0 * s, || kp[0] * fp)
+            }
+            Spectral::Slats => {
+                let f1 = te_shape_with(0.613, 10.0 * s, || kp[0] * fp);
+                let f2 = te_shape_with(0.613, 2.19 * s, || kp[1] * fp);
+                self.scale * (f1 + f2)
+            }
+            Spectral::Flaps(slots) => self.scale * flap_spectrum_with(slots, s, || kp[0] * fp),
+            _ => return self.msp_star(f_hz),
+        };
+        power_dir_spec / self.den
     }
 
     /// ⟨p²⟩* at frequency `f_hz`.

@@ -332,3 +332,44 @@ fn not_clean_is_eight_db_louder() {
     let dirty = component_msp_star(Component::Wing, &a, &f, 800.0, 40.0, 0.0, 1.0);
     assert!((10.0 * (dirty / clean).log10() - 8.00).abs() < 0.01);
 }
+
+/// The band path (S^p as k^p f^p) is the direct evaluation to rounding,
+/// for every component, both wing kinds, flaps of 1 and 3 slots, over the
+/// bands 10 Hz – 20 kHz, speeds and angles where S crosses every piece.
+#[test]
+fn band_powers_give_the_direct_values_to_rounding() {
+    let centres: Vec<f64> = (10..=43).map(|n| 10f64.powf(n as f64 / 10.0)).collect();
+    let powers = BandPowers::new(&centres);
+    let components = [
+        Component::Wing,
+        Component::HorizontalTail,
+        Component::VerticalTail,
+        Component::Slats,
+        Component::Flaps,
+        Component::NoseGear,
+        Component::MainGear,
+    ];
+    let mut worst = 0.0f64;
+    for (delta, slots) in [(true, 1), (false, 3)] {
+        let mut a = stca();
+        a.delta_wing = delta;
+        a.flaps.slots = slots;
+        for mach in [0.0, 0.05, 0.2, 0.35] {
+            for theta in [5.0, 45.0, 90.0, 140.0, 175.0] {
+                for c in components {
+                    let at = ComponentAt::new(c, &a, &state(mach), theta, 30.0, 0.3048);
+                    for (j, &f) in centres.iter().enumerate() {
+                        let (direct, band) = (at.msp_star(f), at.msp_star_band(&powers, j));
+                        assert!(direct.is_finite() && band.is_finite());
+                        if direct == 0.0 {
+                            assert_eq!(band, 0.0, "{c:?} M {mach} θ {theta} f {f}");
+                        } else {
+                            worst = worst.max((band / direct - 1.0).abs());
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(worst < 1e-14, "largest relative difference {worst:e}");
+}

@@ -55,7 +55,7 @@ use anopp_core::schema;
 use anopp_core::{Dim, Error, Result, Table};
 
 use crate::airframe::{
-    msp_pa2, Airframe, Component, ComponentAt, Flaps, FlightState, Gear, Surface,
+    msp_pa2, Airframe, BandPowers, Component, ComponentAt, Flaps, FlightState, Gear, Surface,
 };
 use crate::SourceSpectra;
 
@@ -631,6 +631,8 @@ impl Module for Afm {
             .map(|c| cal.is_some() && s.calibrate.contains(c))
             .collect();
         let mut at = Vec::with_capacity(s.comps.len());
+        let centres: Vec<f64> = s.bands.iter().map(|b| b.centre_hz).collect();
+        let powers = BandPowers::new(&centres);
         for (it, (_, f)) in states.iter().enumerate() {
             for (ith, &th) in s.thetas.iter().enumerate() {
                 for (iph, &ph) in phis.iter().enumerate() {
@@ -640,11 +642,11 @@ impl Module for Afm {
                             (k, ComponentAt::new(c, &s.airframe, f, th, ph, radius))
                         }),
                     );
-                    for (ib, band) in s.bands.iter().enumerate() {
+                    for ib in 0..s.bands.len() {
                         let factor = factors.as_ref().map_or(1.0, |fs| fs[ith][ib]);
                         let mut sum = 0.0;
                         for (calibrated, component) in &at {
-                            let v = component.msp_star(band.centre_hz);
+                            let v = component.msp_star_band(&powers, ib);
                             sum += if *calibrated { v * factor } else { v };
                         }
                         out.msp_pa2[[it, ib, ith, iph]] = msp_pa2(sum, f);
