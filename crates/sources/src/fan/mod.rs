@@ -72,6 +72,13 @@
 //! revisions (GE, AlliedSignal) are written on it (no 20 log10 M_d in
 //! their second branch either). `InletToneForm::Tm1975` gives the other.
 //!
+//! # Powers as products
+//! A band's broadband ⟨p²⟩ is 10^(L/10) · 10^(shape/10) (one power per
+//! band for both paths), a tone's 10^(L/10) times its harmonic drop's
+//! 10^(−ΔL_h/10) (worked out once per source time) and its clean-up's:
+//! equal to 10^((L + …)/10) but for rounding (≤ 6.3e-15 relative,
+//! tested; ≤ 5.7e-14 dB in the STCA fan tables, EPNL ≤ 1.4e-14 dB).
+
 //! # Unit convention and altitude scaling (issue 14; the 8 dB places)
 //!
 //! Heidmann's correlation is dimensional: ΔT in °R (°F increments), ṁ in
@@ -297,14 +304,19 @@ pub struct FanAtTime<'a> {
     /// None: no fan noise (ΔT or ṁ not positive).
     base: Option<f64>,
     m_r: f64,
-    cut: bool,
     /// F1 + F2 of inlet and discharge broadband, inlet and discharge tones,
     /// each kept as its two terms (the sums run in the original order).
     ib: (f64, f64),
     db: (f64, f64),
     it: (f64, f64),
     dt: (f64, f64),
+    /// 10^(−ΔL_h/10) of each harmonic's drop, inlet and discharge (at
+    /// most 50 harmonics, the deck's limit): the same at every angle.
+    tone_drops: [(f64, f64); MAX_HARMONICS],
 }
+
+/// The most rotor–stator harmonics FAN takes (its `harmonics` range).
+pub const MAX_HARMONICS: usize = 50;
 
 impl<'a> FanAtTime<'a> {
     pub fn new(
@@ -324,7 +336,6 @@ impl<'a> FanAtTime<'a> {
             o,
             base,
             m_r,
-            cut: is_cut_off(o.cutoff, m_t, d.blades, d.vanes),
             ib: (
                 f1_inlet_broadband(bb, m_r, m_d),
                 f2_broadband(bb, Path::Inlet, rss, dist),
@@ -341,6 +352,19 @@ impl<'a> FanAtTime<'a> {
                 f1_discharge_tones(tm, m_r, m_d),
                 f2_tones(tm, Path::Discharge, rss, dist),
             ),
+            tone_drops: {
+                let cut = is_cut_off(o.cutoff, m_t, d.blades, d.vanes);
+                let igv = d.inlet_guide_vanes;
+                let mut drops = [(0.0, 0.0); MAX_HARMONICS];
+                for (k, dr) in drops.iter_mut().enumerate().take(o.harmonics) {
+                    let h = k + 1;
+                    *dr = (
+                        10f64.powf(-0.1 * harmonic_drop_db(tm, Path::Inlet, h, cut, igv, m_r)),
+                        10f64.powf(-0.1 * harmonic_drop_db(tm, Path::Discharge, h, cut, igv, m_r)),
+                    );
+                }
+                drops
+            },
         }
     }
 
@@ -383,10 +407,13 @@ impl<'a> FanAtTime<'a> {
             + self.db.1
             + f3_broadband(bb, Path::Discharge, theta_deg)
             + igv_db(Path::Discharge, false, igv);
+        // 10^((L + shape)/10) as 10^(L/10) 10^(shape/10): one power per
+        // band for both paths (equal to rounding; see the module docs).
+        let (a_ib, a_db) = (msp(l_ib), msp(l_db));
         for (j, band) in bands.iter().enumerate() {
-            let shape = broadband_shape_db(bb, band.centre_hz / f_b);
-            s.inlet_broadband[j] = msp(l_ib + shape);
-            s.discharge_broadband[j] = msp(l_db + shape);
+            let shape = 10f64.powf(0.1 * broadband_shape_db(bb, band.centre_hz / f_b));
+            s.inlet_broadband[j] = a_ib * shape;
+            s.discharge_broadband[j] = a_db * shape;
         }
 
         // Rotor–stator tones.
@@ -397,8 +424,10 @@ impl<'a> FanAtTime<'a> {
             + self.dt.1
             + f3_tones(tm, Path::Discharge, theta_deg)
             + igv_db(Path::Discharge, true, igv);
-        let cut = self.cut;
-        for h in 1..=o.harmonics {
+        // Each harmonic as 10^(L/10) times its drop's 10^(−ΔL_h/10) (worked
+        // out per source time) and the clean-up's, where there is one.
+        let (e_it, e_dt) = (msp(l_it), msp(l_dt));
+        for h in 1..=o.harmonics.min(MAX_HARMONICS) {
             let f = h as f64 * f_b;
             // GE: the in-flight clean-up where the inflow is clean (see the
             // module doc for why not pyNA's code's reading).
@@ -412,9 +441,14 @@ impl<'a> FanAtTime<'a> {
             } else {
                 0.0
             };
-            let p_in =
-                msp(l_it - harmonic_drop_db(tm, Path::Inlet, h, cut, igv, m_r) - tcs) + distortion;
-            let p_dis = msp(l_dt - harmonic_drop_db(tm, Path::Discharge, h, cut, igv, m_r));
+            let (drop_in, drop_dis) = self.tone_drops[h - 1];
+            let cleanup = if tcs == 0.0 {
+                1.0
+            } else {
+                10f64.powf(-0.1 * tcs)
+            };
+            let p_in = e_it * drop_in * cleanup + distortion;
+            let p_dis = e_dt * drop_dis;
             for (path, p, out) in [
                 (Path::Inlet, p_in, &mut s.inlet_tones),
                 (Path::Discharge, p_dis, &mut s.discharge_tones),

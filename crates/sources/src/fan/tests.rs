@@ -382,3 +382,54 @@ fn tone_filter_finds_every_band_whose_edges_hold_the_tone() {
         assert_eq!(got, want, "{f}");
     }
 }
+
+/// The spectra as products of powers (10^(L/10) · 10^(shape/10), and each
+/// harmonic's drop worked out per source time) equal 10^((L + …)/10)
+/// evaluated directly, to rounding, for the three tone methods.
+#[test]
+fn powers_as_products_give_the_direct_levels_to_rounding() {
+    let d = design();
+    let bands = band_range(10.0, 20000.0).unwrap();
+    let mut worst = 0.0f64;
+    for (tones, m_t, mach) in [
+        (Method::AlliedSignal, 1.2, 0.25),
+        (Method::Heidmann, 0.8, 0.0),
+        (Method::GeLargeFan, 1.1, 0.2),
+    ] {
+        let o = FanOptions {
+            tones,
+            ..Default::default()
+        };
+        let mut op = at_tip_mach(m_t);
+        op.flight_mach = mach;
+        let at = FanAtTime::new(&op, &d, &o, 1.0);
+        let filter = ToneFilter::new(&bands, o.tone_filter_width);
+        let (mut s, mut tl) = (FanSpectra::default(), Vec::new());
+        let (m_t, _, m_r) = tip_machs(&op, &d);
+        let cut = is_cut_off(o.cutoff, m_t, d.blades, d.vanes);
+        for theta in [10.0, 50.0, 90.0, 130.0, 170.0] {
+            at.spectra(theta, &bands, &filter, &mut s, &mut tl);
+            let t = at.base.unwrap() + doppler_db(mach, theta);
+            let f_b =
+                d.blades as f64 * op.rotational_speed_hz / (1.0 - mach * theta.to_radians().cos());
+            let l_ib = t + at.ib.0 + at.ib.1 + f3_broadband(o.broadband, Path::Inlet, theta);
+            let mut rel = |a: f64, b: f64| worst = worst.max((a / b - 1.0).abs());
+            for (j, band) in bands.iter().enumerate() {
+                let direct = msp(l_ib + broadband_shape_db(o.broadband, band.centre_hz / f_b));
+                rel(s.inlet_broadband[j], direct);
+            }
+            let l_it = t + at.it.0 + at.it.1 + f3_tones(tones, Path::Inlet, theta);
+            for tone in tl.iter().filter(|x| x.path == Path::Inlet) {
+                let h = tone.harmonic;
+                let tcs = if tones == Method::GeLargeFan {
+                    cleanup_db(o.cleanup, h, theta)
+                } else {
+                    0.0
+                };
+                let drop = harmonic_drop_db(tones, Path::Inlet, h, cut, false, m_r);
+                rel(tone.msp_pa2, msp(l_it - drop - tcs));
+            }
+        }
+    }
+    assert!(worst < 1e-14, "largest relative difference {worst:e}");
+}
