@@ -96,7 +96,7 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
             table.push(Column {
                 quantity: name.clone(),
                 dim: crate::units::Dim::None,
-                data: ColumnData::Real(v),
+                data: ColumnData::Real(v.into()),
             });
         }
         table.row_lines = Some(lines);
@@ -145,7 +145,7 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
     let mut table = Table::new(origin);
     for (c, name) in headers.iter().enumerate() {
         let data = if numeric[c] {
-            ColumnData::Real(std::mem::take(&mut numbers[c]))
+            ColumnData::Real(std::mem::take(&mut numbers[c]).into())
         } else {
             let mut col = Vec::with_capacity(rows);
             for r in 0..rows {
@@ -357,7 +357,7 @@ pub fn interpret_units(mut table: Table) -> Table {
         };
         if let ColumnData::Real(v) = &mut col.data {
             if unit.scale != 1.0 || unit.offset != 0.0 {
-                v.iter_mut().for_each(|x| *x = unit.to_si(*x));
+                v.make_mut().iter_mut().for_each(|x| *x = unit.to_si(*x));
             }
         }
         col.quantity = q;

@@ -2,6 +2,8 @@
 //! their SI names (`altitude_m`); text columns carry names such as the
 //! observer's.
 
+use std::sync::{Arc, OnceLock};
+
 use crate::error::{Error, Result};
 use crate::units::{column_name, Dim, UnitSystem};
 
@@ -40,9 +42,115 @@ pub fn check_name(name: &str) -> std::result::Result<(), String> {
     Ok(())
 }
 
+/// The values of a real column, shared by every table that holds the
+/// column: cloning a column or a table copies no values (SUP's output
+/// shares all but its level column with its input, source tables on the
+/// same grid share their grid columns). Read as a slice; changed only
+/// through [`Reals::make_mut`], which copies values still shared
+/// (copy-on-write), so a table never sees another's change.
+#[derive(Clone, Default)]
+pub struct Reals(Arc<Shared>);
+
+#[derive(Default)]
+struct Shared {
+    values: Vec<f64>,
+    /// Whether every value is finite, found once by [`Reals::all_finite`]:
+    /// the values cannot change while shared, and a change through
+    /// `make_mut` forgets it.
+    finite: OnceLock<bool>,
+}
+
+impl Clone for Shared {
+    fn clone(&self) -> Shared {
+        Shared {
+            values: self.values.clone(),
+            finite: OnceLock::new(),
+        }
+    }
+}
+
+impl Reals {
+    /// The values to change, copied first if another column shares them.
+    pub fn make_mut(&mut self) -> &mut Vec<f64> {
+        let shared = Arc::make_mut(&mut self.0);
+        shared.finite = OnceLock::new();
+        &mut shared.values
+    }
+
+    /// The values as a vector, copied only if still shared.
+    pub fn into_vec(self) -> Vec<f64> {
+        match Arc::try_unwrap(self.0) {
+            Ok(shared) => shared.values,
+            Err(shared) => shared.values.clone(),
+        }
+    }
+
+    /// Whether both hold the very same values (not a copy).
+    pub fn shares(&self, other: &Reals) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+
+    /// Whether every value is finite; scanned once per set of values,
+    /// however many tables share them.
+    pub fn all_finite(&self) -> bool {
+        *self.0.finite.get_or_init(|| {
+            // Branch-free: x · 0 is ±0 for every finite x and NaN
+            // otherwise, summed in 8 independent lanes (SSE2 vectorises
+            // them; a 64-bit integer compare would need SSE4.1).
+            let v = &self.0.values;
+            let mut acc = [0.0f64; 8];
+            let chunks = v.chunks_exact(8);
+            let rest = chunks.remainder();
+            for c in chunks {
+                for (a, x) in acc.iter_mut().zip(c) {
+                    *a += x * 0.0;
+                }
+            }
+            for (a, x) in acc.iter_mut().zip(rest) {
+                *a += x * 0.0;
+            }
+            acc.iter().all(|a| *a == 0.0)
+        })
+    }
+}
+
+impl std::ops::Deref for Reals {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.0.values
+    }
+}
+
+impl From<Vec<f64>> for Reals {
+    fn from(values: Vec<f64>) -> Reals {
+        Reals(Arc::new(Shared {
+            values,
+            finite: OnceLock::new(),
+        }))
+    }
+}
+
+impl FromIterator<f64> for Reals {
+    fn from_iter<I: IntoIterator<Item = f64>>(iter: I) -> Reals {
+        Reals::from(iter.into_iter().collect::<Vec<f64>>())
+    }
+}
+
+impl PartialEq for Reals {
+    fn eq(&self, other: &Reals) -> bool {
+        self.shares(other) || self[..] == other[..]
+    }
+}
+
+impl std::fmt::Debug for Reals {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self[..].fmt(f)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
-    Real(Vec<f64>),
+    Real(Reals),
     Text(Vec<String>),
 }
 
@@ -56,6 +164,10 @@ pub struct Column {
 
 impl Column {
     pub fn real(quantity: &str, dim: Dim, data: Vec<f64>) -> Column {
+        Column::shared(quantity, dim, data.into())
+    }
+    /// A real column of values another column may hold too (not copied).
+    pub fn shared(quantity: &str, dim: Dim, data: Reals) -> Column {
         Column {
             quantity: quantity.to_string(),
             dim,
@@ -127,7 +239,7 @@ impl Table {
                 continue;
             }
             if let ColumnData::Real(v) = &mut c.data {
-                for x in v.iter_mut() {
+                for x in v.make_mut().iter_mut() {
                     *x = if *x > floor_msp {
                         (10.0 * (*x / p_ref2).log10()).max(floor)
                     } else {
@@ -271,23 +383,9 @@ impl Table {
                 )));
             }
             if let ColumnData::Real(v) = &c.data {
-                // A branch-free pass first, the position only when
-                // something is wrong: x · 0 is ±0 for every finite x and NaN
-                // otherwise, summed in 8 independent lanes (SSE2 vectorises
-                // them; a 64-bit integer compare would need SSE4.1).
-                let mut acc = [0.0f64; 8];
-                let chunks = v.chunks_exact(8);
-                let rest = chunks.remainder();
-                for c in chunks {
-                    for (a, x) in acc.iter_mut().zip(c) {
-                        *a += x * 0.0;
-                    }
-                }
-                for (a, x) in acc.iter_mut().zip(rest) {
-                    *a += x * 0.0;
-                }
-                let finite = acc.iter().all(|a| *a == 0.0);
-                let bad = if finite {
+                // A branch-free pass first (once for values shared by
+                // several tables), the position only when something is wrong.
+                let bad = if v.all_finite() {
                     None
                 } else {
                     v.iter().position(|x| !x.is_finite())
@@ -407,6 +505,40 @@ mod tests {
     }
 
     #[test]
+    fn shared_values_are_copied_on_write_and_their_check_forgotten() {
+        let a = Table::new("a").with(Column::real("x", Dim::None, vec![1.0, 2.0, 3.0]));
+        assert!(a.validate().is_ok());
+        let mut b = a.clone();
+        let (ColumnData::Real(va), ColumnData::Real(vb)) = (&a.columns[0].data, &b.columns[0].data)
+        else {
+            unreachable!()
+        };
+        assert!(va.shares(vb), "a clone copies no values");
+        let vb_ptr = vb.as_ptr();
+        // A change to b's (shared) values copies them: a keeps its own.
+        if let ColumnData::Real(v) = &mut b.columns[0].data {
+            v.make_mut()[1] = f64::NAN;
+        }
+        assert_eq!(a.real("x").unwrap(), &[1.0, 2.0, 3.0]);
+        assert!(a.validate().is_ok());
+        let e = b.validate().unwrap_err().message;
+        assert!(e.contains("non-finite value NaN at row 2"), "{e}");
+        // Unshared, values change in place, and the verdict is found anew.
+        if let ColumnData::Real(v) = &mut b.columns[0].data {
+            assert_ne!(v.as_ptr(), vb_ptr);
+            let at = v.as_ptr();
+            v.make_mut()[1] = 2.0;
+            assert_eq!(v.as_ptr(), at);
+        }
+        assert!(b.validate().is_ok());
+        assert_eq!(a, b, "equal values compare equal, shared or not");
+        let ColumnData::Real(v) = b.columns.remove(0).data else {
+            unreachable!()
+        };
+        assert_eq!(v.into_vec(), vec![1.0, 2.0, 3.0]);
+    }
+
+    #[test]
     fn levels_in_db_shows_msp_as_spl_with_the_floor() {
         let p2 = crate::constants::P_REF * crate::constants::P_REF;
         let msp = vec![p2 * 1e8, 0.0, p2 * 1e-25, floor_msp(-200.0)];
@@ -415,7 +547,12 @@ mod tests {
             .with(Column::real("msp", Dim::MeanSquarePressure, msp.clone()));
         assert_eq!(t.clone().levels_in_db(), t, "unchanged without the flag");
         t.shown_in_db = Some(-200.0);
-        let shown = t.levels_in_db();
+        let shown = t.clone().levels_in_db();
+        assert_eq!(
+            t.real("msp_pa2").unwrap(),
+            &msp[..],
+            "the clone's values copied"
+        );
         assert_eq!(shown.shown_in_db, None);
         assert!(!shown.has("msp_pa2"));
         assert_eq!(shown.real("band_hz").unwrap(), &[500.0; 4]);

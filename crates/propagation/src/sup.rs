@@ -271,7 +271,7 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
                 Column {
                     quantity: c.quantity.clone(),
                     dim: c.dim,
-                    data: ColumnData::Real(out_level.take().unwrap_or_default()),
+                    data: ColumnData::Real(out_level.take().unwrap_or_default().into()),
                 }
             } else {
                 c.clone()

@@ -214,7 +214,7 @@ fn nearest_spectrum_when_no_exact_time() {
     let (l, mut e, s) = (levels(), epnl(), spectra());
     // PNLTM at 10.6 s: the 10.5 s spectrum is the nearest.
     if let anopp_core::table::ColumnData::Real(v) = &mut e.columns[3].data {
-        v[0] = 10.6;
+        v.make_mut()[0] = 10.6;
     }
     let data = observer_data(&l, &e, Some(&s)).unwrap();
     assert_eq!(
@@ -301,7 +301,7 @@ fn bad_data_is_an_error_not_a_panic() {
     for c in &mut l.columns {
         if c.name() == "pnlt_tpndb" {
             if let anopp_core::table::ColumnData::Real(v) = &mut c.data {
-                v[5] = f64::NAN;
+                v.make_mut()[5] = f64::NAN;
             }
         }
     }
@@ -311,7 +311,7 @@ fn bad_data_is_an_error_not_a_panic() {
     // Not a 1/3-octave band.
     let mut s = spectra();
     if let anopp_core::table::ColumnData::Real(v) = &mut s.columns[2].data {
-        v[30] = 1100.0;
+        v.make_mut()[30] = 1100.0;
     }
     let err = observer_plots(&levels(), &epnl(), Some(&s)).unwrap_err();
     assert!(err.message.contains("MIC 1") && err.message.contains("1100"));

@@ -778,7 +778,7 @@ fn deck_module_errors() {
     let ld = s2.get_mut("lift_drag").unwrap();
     for c in &mut ld.columns {
         if let anopp_core::table::ColumnData::Real(v) = &mut c.data {
-            v.pop();
+            v.make_mut().pop();
         }
     }
     let e = deck_err(run_deck(&deck_params(), &s2));

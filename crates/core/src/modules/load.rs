@@ -288,7 +288,7 @@ fn add_constants(
             Value::Str(s) if dim == Dim::None => ColumnData::Text(vec![s.clone(); n]),
             _ => match v.as_f64() {
                 Some(x) if x.is_finite() => {
-                    ColumnData::Real(vec![unit.map_or(x, |u| u.to_si(x)); n])
+                    ColumnData::Real(vec![unit.map_or(x, |u| u.to_si(x)); n].into())
                 }
                 _ => {
                     return Err(Error::input(format!(
