@@ -21,7 +21,8 @@
 //! Output `suppressed_noise`: the input table with `spl_db` or `msp_pa2`
 //! replaced by the suppressed values, in the same form (eq 1; eq 2 is how
 //! an SPL follows from a mean-square pressure). A factor of 0 on a dB
-//! table gives the −100 dB floor of PRO, never −∞.
+//! table gives the −100 dB floor of PRO, never −∞. Every other column
+//! shares its values with the input's (none are copied).
 
 use anopp_core::bands::Band;
 use anopp_core::schema;
@@ -261,7 +262,8 @@ pub fn suppress(noise: &Table, s: &Table) -> Result<Table> {
         }
         start = end;
     }
-    // The input's columns, the level column replaced (not copied first).
+    // The input's columns, shared (no values copied: `Reals`), the level
+    // column replaced (not copied first).
     let mut out_level = Some(out_level);
     let columns = noise
         .columns
@@ -339,6 +341,19 @@ mod tests {
         // 500 Hz at 30°: −6·30/180 = −1 dB; at 90°: −3 dB. 1 kHz: −3 dB held.
         assert_eq!(l, &[99.0, 87.0, 77.0, 67.0]);
         assert_eq!(out.real("source_time_s").unwrap(), &[0.0, 0.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn the_output_shares_every_column_but_the_level_with_the_input() {
+        let input = noise(false);
+        let out = suppress(&input, &suppression(false)).unwrap();
+        assert_eq!(out.columns.len(), input.columns.len());
+        for (a, b) in input.columns.iter().zip(&out.columns) {
+            let (ColumnData::Real(x), ColumnData::Real(y)) = (&a.data, &b.data) else {
+                panic!("{} is not real", a.name());
+            };
+            assert_eq!(x.shares(y), a.name() != "msp_pa2", "{}", a.name());
+        }
     }
 
     #[test]
