@@ -2,7 +2,7 @@
 //! their SI names (`altitude_m`); text columns carry names such as the
 //! observer's.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, OnceLock, Weak};
 
 use crate::error::{Error, Result};
 use crate::units::{column_name, Dim, UnitSystem};
@@ -85,6 +85,12 @@ impl Reals {
         }
     }
 
+    /// A handle that does not keep the values alive (for a memo of
+    /// columns that lives no longer than the tables holding them).
+    pub fn downgrade(&self) -> WeakReals {
+        WeakReals(Arc::downgrade(&self.0))
+    }
+
     /// Whether both hold the very same values (not a copy).
     pub fn shares(&self, other: &Reals) -> bool {
         Arc::ptr_eq(&self.0, &other.0)
@@ -111,6 +117,17 @@ impl Reals {
             }
             acc.iter().all(|a| *a == 0.0)
         })
+    }
+}
+
+/// [`Reals`] that some table may still hold: [`WeakReals::upgrade`]
+/// gives them back while one does.
+#[derive(Clone, Debug, Default)]
+pub struct WeakReals(Weak<Shared>);
+
+impl WeakReals {
+    pub fn upgrade(&self) -> Option<Reals> {
+        self.0.upgrade().map(Reals)
     }
 }
 

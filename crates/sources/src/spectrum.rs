@@ -1,7 +1,10 @@
 //! Source spectra by source time × band × polar angle (× azimuth), and the
 //! source-noise table every source module writes (the form PRO reads).
 
+use std::sync::Mutex;
+
 use anopp_core::bands::Band;
+use anopp_core::table::{Reals, WeakReals};
 use anopp_core::{Column, Dim, Error, Result, Table};
 use ndarray::Array4;
 
@@ -106,46 +109,101 @@ impl SourceSpectra {
         // in dB sees of a silent grid point stays what it was.
         let floor = anopp_core::table::floor_msp(floor_db);
         let level: Vec<f64> = msp_all.iter().map(|&msp| msp.max(floor)).collect();
-        let inner = nph * nth * nb;
-        let mut t = Vec::with_capacity(n);
-        for &ti in &self.times_s {
-            t.extend(std::iter::repeat_n(ti, inner));
-        }
-        let mut b = Vec::with_capacity(n);
-        for _ in 0..nt {
-            for band in &self.bands {
-                b.extend(std::iter::repeat_n(band.nominal_hz, nph * nth));
+        // The axis columns, shared with every live table on the same grid.
+        let hz: Vec<f64> = self.bands.iter().map(|b| b.nominal_hz).collect();
+        let t = grid_column(GridColumn::Time, &[nph * nth * nb], &self.times_s, || {
+            let mut t = Vec::with_capacity(n);
+            for &ti in &self.times_s {
+                t.extend(std::iter::repeat_n(ti, nph * nth * nb));
             }
-        }
-        let mut th = Vec::with_capacity(n);
-        for _ in 0..nt * nb {
-            for &x in &self.thetas_deg {
-                th.extend(std::iter::repeat_n(x, nph));
+            t
+        });
+        let b = grid_column(GridColumn::Band, &[nt, nph * nth], &hz, || {
+            let mut b = Vec::with_capacity(n);
+            for _ in 0..nt {
+                for &f in &hz {
+                    b.extend(std::iter::repeat_n(f, nph * nth));
+                }
             }
-        }
-        let mut ph = Vec::new();
-        if with_phi {
-            ph.reserve(n);
-            for _ in 0..nt * nb * nth {
-                ph.extend_from_slice(&self.phis_deg);
+            b
+        });
+        let th = grid_column(GridColumn::Theta, &[nt * nb, nph], &self.thetas_deg, || {
+            let mut th = Vec::with_capacity(n);
+            for _ in 0..nt * nb {
+                for &x in &self.thetas_deg {
+                    th.extend(std::iter::repeat_n(x, nph));
+                }
             }
-        }
+            th
+        });
         let mut table = Table::new(origin)
-            .with(Column::real("source_time", Dim::Time, t))
-            .with(Column::real("band", Dim::Frequency, b))
-            .with(Column::real("theta", Dim::Angle, th));
+            .with(Column::shared("source_time", Dim::Time, t))
+            .with(Column::shared("band", Dim::Frequency, b))
+            .with(Column::shared("theta", Dim::Angle, th));
         if with_phi {
-            table.push(Column::real("phi", Dim::Angle, ph));
+            let ph = grid_column(GridColumn::Phi, &[nt * nb * nth], &self.phis_deg, || {
+                let mut ph = Vec::with_capacity(n);
+                for _ in 0..nt * nb * nth {
+                    ph.extend_from_slice(&self.phis_deg);
+                }
+                ph
+            });
+            table.push(Column::shared("phi", Dim::Angle, ph));
         }
         table.push(Column::real("msp", Dim::MeanSquarePressure, level));
-        table.push(Column::real(
-            "source_radius",
-            Dim::Length,
-            vec![self.radius_m; n],
-        ));
+        let r = grid_column(GridColumn::Radius, &[n], &[self.radius_m], || {
+            vec![self.radius_m; n]
+        });
+        table.push(Column::shared("source_radius", Dim::Length, r));
         table.shown_in_db = Some(floor_db);
         Ok(table)
     }
+}
+
+/// The axis columns of a source table.
+#[derive(Clone, Copy)]
+enum GridColumn {
+    Time,
+    Band,
+    Theta,
+    Phi,
+    Radius,
+}
+
+/// The axis columns made so far, by the exact bits of what each is made
+/// of: its kind, its repeat counts and its axis values. Source tables on
+/// the same grid (FAN's inlet and discharge, the jet, core and airframe
+/// tables of one aircraft) share them instead of holding a copy each; held
+/// weakly, a column lives only as long as some table holds it.
+static GRID_COLUMNS: Mutex<Vec<(Vec<u64>, WeakReals)>> = Mutex::new(Vec::new());
+
+/// The axis column of `kind` on these counts and values, made by `make`
+/// unless a live table already holds it.
+fn grid_column(
+    kind: GridColumn,
+    counts: &[usize],
+    values: &[f64],
+    make: impl FnOnce() -> Vec<f64>,
+) -> Reals {
+    let key: Vec<u64> = [kind as u64]
+        .into_iter()
+        .chain(counts.iter().map(|&c| c as u64))
+        .chain(values.iter().map(|x| x.to_bits()))
+        .collect();
+    // Made under the lock (a fraction of a millisecond), so that modules
+    // running at the same time make each column once.
+    let mut memo = GRID_COLUMNS.lock().unwrap_or_else(|e| e.into_inner());
+    memo.retain(|(_, w)| w.upgrade().is_some());
+    if let Some(r) = memo
+        .iter()
+        .find(|(k, _)| *k == key)
+        .and_then(|(_, w)| w.upgrade())
+    {
+        return r;
+    }
+    let r = Reals::from(make());
+    memo.push((key, r.downgrade()));
+    r
 }
 
 #[cfg(test)]
@@ -168,6 +226,55 @@ mod tests {
         }
         s.msp_pa2[[0, 0, 0, 0]] = -0.0;
         assert!(s.to_table("t", -100.0).is_ok());
+    }
+
+    /// The values of column `name` of `t`.
+    fn reals<'a>(t: &'a Table, name: &str) -> &'a Reals {
+        match &t.column(name).unwrap().data {
+            anopp_core::ColumnData::Real(v) => v,
+            anopp_core::ColumnData::Text(_) => panic!("{name} is text"),
+        }
+    }
+
+    #[test]
+    fn tables_on_the_same_grid_share_their_axis_columns_and_only_those() {
+        // Axes no other test uses, so that no table of another test shares.
+        let times = vec![0.125, 0.25, 0.375];
+        let mut s = SourceSpectra::zeros(times, noy_bands(), vec![11.0, 22.0], vec![], 0.7);
+        s.msp_pa2.fill(1e-6);
+        let a = s.to_table("a", -100.0).unwrap();
+        s.msp_pa2.fill(2e-6);
+        let b = s.to_table("b", -100.0).unwrap();
+        for name in ["source_time_s", "band_hz", "theta_deg", "source_radius_m"] {
+            assert!(reals(&a, name).shares(reals(&b, name)), "{name}");
+        }
+        assert!(!reals(&a, "msp_pa2").shares(reals(&b, "msp_pa2")));
+        assert_eq!(b.real("msp_pa2").unwrap()[0], 2e-6);
+        // Another radius: its own radius column, the same others.
+        let mut r = s.clone();
+        r.radius_m = 0.8;
+        let c = r.to_table("c", -100.0).unwrap();
+        assert!(!reals(&a, "source_radius_m").shares(reals(&c, "source_radius_m")));
+        assert_eq!(c.real("source_radius_m").unwrap()[5], 0.8);
+        assert!(reals(&a, "theta_deg").shares(reals(&c, "theta_deg")));
+        // θ = −0 is not θ = 0: a grid is the same only bit for bit.
+        let z = |theta: f64| {
+            let mut z = SourceSpectra::zeros(vec![0.5], noy_bands(), vec![theta], vec![], 0.7);
+            z.msp_pa2.fill(1e-6);
+            z.to_table("z", -100.0).unwrap()
+        };
+        let (plus, minus) = (z(0.0), z(-0.0));
+        assert!(!reals(&plus, "theta_deg").shares(reals(&minus, "theta_deg")));
+        assert_eq!(
+            minus.real("theta_deg").unwrap()[0].to_bits(),
+            (-0.0f64).to_bits()
+        );
+        // Once no table holds a column, it is made anew.
+        let time_of_a = reals(&a, "source_time_s").downgrade();
+        drop((a, b, c));
+        assert!(time_of_a.upgrade().is_none());
+        let d = s.to_table("d", -100.0).unwrap();
+        assert_eq!(d.real("source_time_s").unwrap()[..3], [0.125; 3]);
     }
 
     #[test]
