@@ -71,9 +71,41 @@ impl SourceSpectra {
     /// ⟨p²⟩ (or one below it) as `floor_db`'s; `source_radius_m` constant.
     /// Non-finite values are an error, never written.
     pub fn to_table(&self, origin: &str, floor_db: f64) -> Result<Table> {
+        let msp = self.msp_pa2.iter().copied().collect();
+        self.table_of(self.msp_pa2.dim(), msp, origin, floor_db)
+    }
+
+    /// [`SourceSpectra::to_table`], the level column made in the spectra's
+    /// own buffer (no second buffer of the grid's size).
+    pub fn into_table(mut self, origin: &str, floor_db: f64) -> Result<Table> {
+        let dim = self.msp_pa2.dim();
+        let msp = std::mem::take(&mut self.msp_pa2);
+        let values = if msp.is_standard_layout() {
+            // Row-major and contiguous: the values in order, from `offset`.
+            let n = msp.len();
+            let (mut v, offset) = msp.into_raw_vec_and_offset();
+            let offset = offset.unwrap_or(0);
+            v.truncate(offset + n);
+            v.drain(..offset);
+            v
+        } else {
+            msp.iter().copied().collect()
+        };
+        self.table_of(dim, values, origin, floor_db)
+    }
+
+    /// The table of the spectra's axes with the values `msp` of the
+    /// spectra of shape `dim` in row-major order.
+    fn table_of(
+        &self,
+        dim: (usize, usize, usize, usize),
+        mut msp: Vec<f64>,
+        origin: &str,
+        floor_db: f64,
+    ) -> Result<Table> {
         let with_phi = !self.phis_deg.is_empty();
-        let n = self.msp_pa2.len();
-        let (nt, nb, nth, nph) = self.msp_pa2.dim();
+        let n = msp.len();
+        let (nt, nb, nth, nph) = dim;
         let bad = |flat: usize, msp: f64| {
             let (it, ib, ith) = (
                 flat / (nph * nth * nb),
@@ -85,30 +117,22 @@ impl SourceSpectra {
                 self.times_s[it], self.bands[ib].nominal_hz, self.thetas_deg[ith]
             ))
         };
-        // Row-major [time, band, θ, φ]: the level column in one pass over
-        // the values, the axis columns as runs of repeated values.
-        let standard = self.msp_pa2.as_slice();
-        let owned;
-        let msp_all: &[f64] = match standard {
-            Some(v) => v,
-            None => {
-                owned = self.msp_pa2.iter().copied().collect::<Vec<f64>>();
-                &owned
-            }
-        };
         // Not finite or negative (a NaN fails both comparisons); tested a
         // block at a time without an exit per value, so that it vectorises.
         let wrong = |m: f64| !(0.0..f64::INFINITY).contains(&m);
-        for (j, block) in msp_all.chunks(256).enumerate() {
+        for (j, block) in msp.chunks(256).enumerate() {
             if block.iter().fold(false, |w, &m| w | wrong(m)) {
                 let k = j * 256 + block.iter().position(|&m| wrong(m)).unwrap_or(0);
-                return Err(bad(k, msp_all[k]));
+                return Err(bad(k, msp[k]));
             }
         }
         // The floor as a reader of the dB form had it: what an interpolation
         // in dB sees of a silent grid point stays what it was.
         let floor = anopp_core::table::floor_msp(floor_db);
-        let level: Vec<f64> = msp_all.iter().map(|&msp| msp.max(floor)).collect();
+        for m in &mut msp {
+            *m = m.max(floor);
+        }
+        let level = msp;
         // The axis columns, shared with every live table on the same grid.
         let hz: Vec<f64> = self.bands.iter().map(|b| b.nominal_hz).collect();
         let t = grid_column(GridColumn::Time, &[nph * nth * nb], &self.times_s, || {
@@ -226,6 +250,35 @@ mod tests {
         }
         s.msp_pa2[[0, 0, 0, 0]] = -0.0;
         assert!(s.to_table("t", -100.0).is_ok());
+    }
+
+    #[test]
+    fn into_table_is_to_table_in_any_layout() {
+        let mut s = SourceSpectra::zeros(
+            vec![0.0, 1.0, 2.0],
+            noy_bands(),
+            vec![10.0, 20.0],
+            vec![],
+            0.3,
+        );
+        for (k, m) in s.msp_pa2.iter_mut().enumerate() {
+            *m = if k % 7 == 0 { 0.0 } else { k as f64 * 1e-9 };
+        }
+        let want = s.to_table("t", -100.0).unwrap();
+        assert_eq!(s.clone().into_table("t", -100.0).unwrap(), want);
+        // Column-major values, and values at an offset in their buffer.
+        let mut f = s.clone();
+        f.msp_pa2 = Array4::zeros(ndarray::ShapeBuilder::f(s.msp_pa2.raw_dim()));
+        f.msp_pa2.assign(&s.msp_pa2);
+        assert!(!f.msp_pa2.is_standard_layout());
+        assert_eq!(f.into_table("t", -100.0).unwrap(), want);
+        let mut o = s.clone();
+        let mut wide = Array4::zeros((4, 24, 2, 1));
+        wide.slice_mut(ndarray::s![1.., .., .., ..])
+            .assign(&s.msp_pa2);
+        o.msp_pa2 = wide.slice_move(ndarray::s![1.., .., .., ..]);
+        assert!(o.msp_pa2.is_standard_layout());
+        assert_eq!(o.into_table("t", -100.0).unwrap(), want);
     }
 
     /// The values of column `name` of `t`.

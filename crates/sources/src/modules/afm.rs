@@ -652,7 +652,7 @@ impl Module for Afm {
                 }
             }
         }
-        let table = out.to_table(&ctx.label, FLOOR_DB)?;
+        let table = out.into_table(&ctx.label, FLOOR_DB)?;
         ctx.output("airframe_noise", table)
     }
 }

@@ -389,16 +389,16 @@ impl Module for Fan {
         // Seven tables of the size of the source grid: only those read
         // afterwards are made (a deck usually reads inlet and discharge).
         for (role, spectra) in [
-            ("inlet", &inlet),
-            ("discharge", &discharge),
-            ("inlet_broadband", &ib),
-            ("inlet_tones", &it),
-            ("discharge_broadband", &db),
-            ("discharge_tones", &dtn),
-            ("combination_tones", &ct),
+            ("inlet", inlet),
+            ("discharge", discharge),
+            ("inlet_broadband", ib),
+            ("inlet_tones", it),
+            ("discharge_broadband", db),
+            ("discharge_tones", dtn),
+            ("combination_tones", ct),
         ] {
             if ctx.wants(role) {
-                ctx.output(role, spectra.to_table(&label, FLOOR_DB)?)?;
+                ctx.output(role, spectra.into_table(&label, FLOOR_DB)?)?;
             }
         }
         if !want_tones {

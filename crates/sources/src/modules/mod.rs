@@ -281,7 +281,7 @@ impl SpectraOut {
 
     /// The source-noise table of module `code`.
     pub fn table(self, code: &str) -> Result<Table> {
-        source_table(code, &self.spectra, self.star)
+        source_table(code, self.spectra, self.star)
     }
 }
 
@@ -479,10 +479,10 @@ impl<'a> StateAtTimes<'a> {
 /// Write the spectra (+ `msp_star` when asked) as the source-noise table.
 pub(crate) fn source_table(
     code: &str,
-    spectra: &SourceSpectra,
+    spectra: SourceSpectra,
     msp_star: Option<Vec<f64>>,
 ) -> Result<Table> {
-    let mut t = spectra.to_table(code, FLOOR_DB)?;
+    let mut t = spectra.into_table(code, FLOOR_DB)?;
     if let Some(v) = msp_star {
         if let Some(x) = v.iter().find(|x| !x.is_finite()) {
             return Err(Error::run(format!("{code}: ⟨p²⟩* came out as {x}")));
