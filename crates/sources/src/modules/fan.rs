@@ -310,10 +310,32 @@ impl Module for Fan {
         let engines = p.int("engines")? as f64;
         let t = ctx.input("fan")?;
         let (time, [m_dot, n, dt, mach, c, rho]) = fan_columns(t)?;
-        let zeros =
-            || SourceSpectra::zeros(time.clone(), bands.clone(), thetas.clone(), vec![], radius);
-        let (mut ib, mut it, mut db, mut dtn, mut ct) =
-            (zeros(), zeros(), zeros(), zeros(), zeros());
+        // Seven tables of the size of the source grid: only those read
+        // afterwards are made (a deck usually reads inlet and discharge),
+        // the sums as each grid point is found (no component kept for them).
+        let roles = [
+            "inlet",
+            "discharge",
+            "inlet_broadband",
+            "inlet_tones",
+            "discharge_broadband",
+            "discharge_tones",
+            "combination_tones",
+        ];
+        let mut out: Vec<Option<SourceSpectra>> = roles
+            .iter()
+            .map(|r| {
+                ctx.wants(r).then(|| {
+                    SourceSpectra::zeros(
+                        time.clone(),
+                        bands.clone(),
+                        thetas.clone(),
+                        vec![],
+                        radius,
+                    )
+                })
+            })
+            .collect();
         let (mut tt, mut tth, mut tpath, mut th, mut tf, mut tl) = (
             Vec::new(),
             Vec::new(),
@@ -346,11 +368,18 @@ impl Module for Fan {
             for (k, &theta) in thetas.iter().enumerate() {
                 at.spectra(theta, &bands, &filter, &mut s, &mut tones);
                 for j in 0..bands.len() {
-                    ib.msp_pa2[[i, j, k, 0]] = engines * s.inlet_broadband[j];
-                    it.msp_pa2[[i, j, k, 0]] = engines * s.inlet_tones[j];
-                    db.msp_pa2[[i, j, k, 0]] = engines * s.discharge_broadband[j];
-                    dtn.msp_pa2[[i, j, k, 0]] = engines * s.discharge_tones[j];
-                    ct.msp_pa2[[i, j, k, 0]] = engines * s.combination_tones[j];
+                    let ib = engines * s.inlet_broadband[j];
+                    let it = engines * s.inlet_tones[j];
+                    let db = engines * s.discharge_broadband[j];
+                    let dt = engines * s.discharge_tones[j];
+                    let ct = engines * s.combination_tones[j];
+                    // In the order of the components' energy sums.
+                    let values = [ib + it + ct, db + dt, ib, it, db, dt, ct];
+                    for (o, v) in out.iter_mut().zip(values) {
+                        if let Some(o) = o {
+                            o.msp_pa2[[i, j, k, 0]] = v;
+                        }
+                    }
                 }
                 for tone in tones.iter().filter(|_| want_tones) {
                     let msp = engines * tone.msp_pa2;
@@ -380,24 +409,9 @@ impl Module for Fan {
                 "FAN: {supersonic} source times have a supersonic relative tip (combination tones included)"
             ));
         }
-        let mut inlet = ib.clone();
-        inlet.add(&it)?;
-        inlet.add(&ct)?;
-        let mut discharge = db.clone();
-        discharge.add(&dtn)?;
         let label = ctx.label.clone();
-        // Seven tables of the size of the source grid: only those read
-        // afterwards are made (a deck usually reads inlet and discharge).
-        for (role, spectra) in [
-            ("inlet", inlet),
-            ("discharge", discharge),
-            ("inlet_broadband", ib),
-            ("inlet_tones", it),
-            ("discharge_broadband", db),
-            ("discharge_tones", dtn),
-            ("combination_tones", ct),
-        ] {
-            if ctx.wants(role) {
+        for (role, spectra) in roles.into_iter().zip(out) {
+            if let Some(spectra) = spectra {
                 ctx.output(role, spectra.into_table(&label, FLOOR_DB)?)?;
             }
         }
