@@ -117,12 +117,25 @@ impl SourceSpectra {
                 self.times_s[it], self.bands[ib].nominal_hz, self.thetas_deg[ith]
             ))
         };
-        // Not finite or negative (a NaN fails both comparisons); tested a
-        // block at a time without an exit per value, so that it vectorises.
-        let wrong = |m: f64| !(0.0..f64::INFINITY).contains(&m);
-        for (j, block) in msp.chunks(256).enumerate() {
-            if block.iter().fold(false, |w, &m| w | wrong(m)) {
-                let k = j * 256 + block.iter().position(|&m| wrong(m)).unwrap_or(0);
+        // Not finite or negative (a NaN fails both comparisons); found
+        // branch-free in 8 lanes first (x · 0 is ±0 for every finite x and
+        // NaN otherwise; the least value), the position only when wrong.
+        let (mut zero, mut least) = ([0.0f64; 8], [0.0f64; 8]);
+        let chunks = msp.chunks_exact(8);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for ((z, l), m) in zero.iter_mut().zip(&mut least).zip(c) {
+                *z += m * 0.0;
+                *l = l.min(*m);
+            }
+        }
+        for ((z, l), m) in zero.iter_mut().zip(&mut least).zip(rest) {
+            *z += m * 0.0;
+            *l = l.min(*m);
+        }
+        if zero.iter().zip(&least).any(|(z, l)| *z != 0.0 || *l < 0.0) {
+            let wrong = |m: f64| !(0.0..f64::INFINITY).contains(&m);
+            if let Some(k) = msp.iter().position(|&m| wrong(m)) {
                 return Err(bad(k, msp[k]));
             }
         }
@@ -250,6 +263,20 @@ mod tests {
         }
         s.msp_pa2[[0, 0, 0, 0]] = -0.0;
         assert!(s.to_table("t", -100.0).is_ok());
+        // Past the last full lane of 8 (5 values, all in the remainder).
+        let bands = noy_bands()[..5].to_vec();
+        let mut r = SourceSpectra::zeros(vec![3.0], bands, vec![40.0], vec![], 0.3);
+        r.msp_pa2.fill(1e-6);
+        assert!(r.clone().into_table("r", -100.0).is_ok());
+        for bad in [f64::NAN, f64::NEG_INFINITY, -5e-324] {
+            let mut c = r.clone();
+            c.msp_pa2[[0, 4, 0, 0]] = bad;
+            let e = c.into_table("r", -100.0).unwrap_err().message;
+            assert!(
+                e.contains(&format!("{bad} at t = 3 s, 125 Hz, θ = 40°")),
+                "{e}"
+            );
+        }
     }
 
     #[test]
