@@ -245,7 +245,8 @@ pub fn run_standalone(
 }
 
 /// Everything `anopp check`, `anopp run` and `anopp explain` know about a
-/// module before it runs, declared once per module as a `const INFO`.
+/// module before it runs, declared once per module as the constant that
+/// [`Module::info`] returns.
 #[derive(Debug, Clone, Copy)]
 pub struct ModuleInfo {
     /// Three-letter ANOPP code, the deck's module name.
@@ -262,8 +263,8 @@ pub struct ModuleInfo {
 
 /// An ANOPP functional module.
 pub trait Module: Sync + Send {
-    /// The module's declaration; the accessors below read it and are not
-    /// meant to be overridden.
+    /// The module's declaration, a constant (`&ModuleInfo { code: …, … }`);
+    /// the accessors below read it and are not meant to be overridden.
     fn info(&self) -> &'static ModuleInfo;
     fn code(&self) -> &'static str {
         self.info().code

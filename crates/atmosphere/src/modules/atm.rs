@@ -2,7 +2,7 @@
 //! `profile` table, the `atmosphere` output table.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
@@ -280,34 +280,29 @@ fn preset_input(
     Ok(input)
 }
 
-impl Atm {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "ATM",
-        title: "Atmospheric Module",
-        section: "2.1",
-        summary: "Ambient properties against altitude at ΔH steps from ground level: one input level gives a \
-         constant atmosphere, several the hydrostatic model (eqs 4-26). Includes mean sound speed for \
-         vertical transmission (eq 16) and absolute humidity (eq 17). `isa_delta_t` builds the \
-         standard lapse profile shifted by ΔT, integrated hydrostatically from `ground_pressure`. \
-         `preset = \"icao-annex16\"` is the noise-certification reference day of ICAO Annex 16 \
-         Vol. I (sea level, 101.325 kPa, 25 °C = ISA + 10 K, 70 % relative humidity, no wind) as a \
-         homogeneous atmosphere (one level: the same temperature and humidity at all heights, the \
-         reference for sound attenuation); pair it with ABS `method = \"sae-arp-866a\"`, the \
-         attenuation equations 14 CFR 36 App. A §A36.7.2 prescribes. For ISA + 10 K with the \
-         standard lapse instead, use isa_delta_t = 10 and relative_humidity = 70. Source: 14 CFR 36 \
-         App. B §B36.7(a)(5) (the Stage 3-5 reference day, the Annex 16 one): \"2116 psf \
-         (1013.25 hPa)\", \"77 °F (25 °C, i.e. ISA + 10 °C)\", \"70 per cent\", \"zero wind\", \
-         homogeneous for absorption.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Atm {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "ATM",
+            title: "Atmospheric Module",
+            section: "2.1",
+            summary: "Ambient properties against altitude at ΔH steps from ground level: one input level gives a \
+             constant atmosphere, several the hydrostatic model (eqs 4-26). Includes mean sound speed for \
+             vertical transmission (eq 16) and absolute humidity (eq 17). `isa_delta_t` builds the \
+             standard lapse profile shifted by ΔT, integrated hydrostatically from `ground_pressure`. \
+             `preset = \"icao-annex16\"` is the noise-certification reference day of ICAO Annex 16 \
+             Vol. I (sea level, 101.325 kPa, 25 °C = ISA + 10 K, 70 % relative humidity, no wind) as a \
+             homogeneous atmosphere (one level: the same temperature and humidity at all heights, the \
+             reference for sound attenuation); pair it with ABS `method = \"sae-arp-866a\"`, the \
+             attenuation equations 14 CFR 36 App. A §A36.7.2 prescribes. For ISA + 10 K with the \
+             standard lapse instead, use isa_delta_t = 10 and relative_humidity = 70. Source: 14 CFR 36 \
+             App. B §B36.7(a)(5) (the Stage 3-5 reference day, the Annex 16 one): \"2116 psf \
+             (1013.25 hPa)\", \"77 °F (25 °C, i.e. ISA + 10 °C)\", \"70 per cent\", \"zero wind\", \
+             homogeneous for absorption.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         // The profile table is not known at check time; validate the keys.

@@ -65,7 +65,7 @@ use anopp_core::schema;
 use std::collections::BTreeMap;
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::table::{Column, Table};
 use anopp_core::units::{Dim, UnitSystem};
@@ -228,22 +228,17 @@ struct SideSearch {
     max: LateralMaximum,
 }
 
-impl Cer {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "CER",
-        title: "certification levels, limits and margins (ICAO Annex 16 Vol. I Ch. 3, 4, 14)",
-        section: "9.1",
-        summary: "Takes the EPNLs computed in the deck at the three reference points (flyover and approach by observer name, lateral as the maximum along the observers named lateral…, per side, with its position and resolution) and writes `certification` (point, epnl_epndb, limit_epndb, margin_epndb, chapter, observer, x_m, y_m: margin = limit − EPNL), `compliance` (per chapter: cumulative margin, pass/fail/incomplete and why) and `lateral_search`, and a summary on stderr. From per-component EPNL tables (a `component` column: SUM → LEV → EFF) it judges the rows of `component` (default `total`, the whole aircraft). Limits of Annex 16 Vol. I Ch. 3 (= FAR 36 Stage 3; Ch. 4 uses them) from the anchor points (lateral 94 at ≤ 35 t to 103 at ≥ 400 t; approach 98 at ≤ 35 t to 105 at ≥ 280 t; flyover 89 up to 48.125 / 28.615 / 20.234 t for ≤ 2 / 3 / ≥ 4 engines, +4 per doubling to 101 / 104 / 106 at ≥ 385 t), Ch. 14 (= Stage 5) with the low-mass lines below 8.618 t. Rules: Ch. 3 trade-offs (one or two points over, ≤ 2 each, ≤ 3 in sum, offset elsewhere); Ch. 4 no point over, cumulative ≥ 10, any two ≥ 2; Ch. 14 every point ≥ 1 below, cumulative ≥ 17. Levels unrounded. Sources: 14 CFR 36 App. B (current eCFR): Stage 3 anchors §B36.5(c) (harmonised with the Annex), trade-offs §B36.6, reference points §B36.3, reference day §B36.7(a)(5) (1013.25 hPa, 25 °C, 70 %, zero wind, homogeneous), approach speed V_REF + 10 kt §B36.7(c)(2); Stage 4 (70 FR 38741) and Stage 5 (82 FR 46123) cumulative rules; Ch. 14's per-point rule (≥ 1 below) from pyNA, confirmed by the FAA's Stage 5 NPRM (81 FR 1923: \"at least 1 EPNdB less than the maximum permitted noise levels for Chapter 3 airplanes\"), which also confirms the 8 618 kg knee; microphones at 1.2 m per 14 CFR 36 §A36.3.5.2. Still unverified (searched, not found; 14 CFR 36 §B36.5(d)-(e) incorporate Annex 16 §4.4 and §14.4 by reference without restating them): Ch. 4's no-exceedance and any-two-points rules, the values of Ch. 14's lines below 8.618 t (pyNA only) (details: the certification crate docs, limits.rs and compliance.rs). The summary on stderr is a note, not a warning: printed after the tables are written (not with --quiet), not counted as a warning nor listed in the manifest; the same text is `certification_summary.txt`.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Cer {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "CER",
+            title: "certification levels, limits and margins (ICAO Annex 16 Vol. I Ch. 3, 4, 14)",
+            section: "9.1",
+            summary: "Takes the EPNLs computed in the deck at the three reference points (flyover and approach by observer name, lateral as the maximum along the observers named lateral…, per side, with its position and resolution) and writes `certification` (point, epnl_epndb, limit_epndb, margin_epndb, chapter, observer, x_m, y_m: margin = limit − EPNL), `compliance` (per chapter: cumulative margin, pass/fail/incomplete and why) and `lateral_search`, and a summary on stderr. From per-component EPNL tables (a `component` column: SUM → LEV → EFF) it judges the rows of `component` (default `total`, the whole aircraft). Limits of Annex 16 Vol. I Ch. 3 (= FAR 36 Stage 3; Ch. 4 uses them) from the anchor points (lateral 94 at ≤ 35 t to 103 at ≥ 400 t; approach 98 at ≤ 35 t to 105 at ≥ 280 t; flyover 89 up to 48.125 / 28.615 / 20.234 t for ≤ 2 / 3 / ≥ 4 engines, +4 per doubling to 101 / 104 / 106 at ≥ 385 t), Ch. 14 (= Stage 5) with the low-mass lines below 8.618 t. Rules: Ch. 3 trade-offs (one or two points over, ≤ 2 each, ≤ 3 in sum, offset elsewhere); Ch. 4 no point over, cumulative ≥ 10, any two ≥ 2; Ch. 14 every point ≥ 1 below, cumulative ≥ 17. Levels unrounded. Sources: 14 CFR 36 App. B (current eCFR): Stage 3 anchors §B36.5(c) (harmonised with the Annex), trade-offs §B36.6, reference points §B36.3, reference day §B36.7(a)(5) (1013.25 hPa, 25 °C, 70 %, zero wind, homogeneous), approach speed V_REF + 10 kt §B36.7(c)(2); Stage 4 (70 FR 38741) and Stage 5 (82 FR 46123) cumulative rules; Ch. 14's per-point rule (≥ 1 below) from pyNA, confirmed by the FAA's Stage 5 NPRM (81 FR 1923: \"at least 1 EPNdB less than the maximum permitted noise levels for Chapter 3 airplanes\"), which also confirms the 8 618 kg knee; microphones at 1.2 m per 14 CFR 36 §A36.3.5.2. Still unverified (searched, not found; 14 CFR 36 §B36.5(d)-(e) incorporate Annex 16 §4.4 and §14.4 by reference without restating them): Ch. 4's no-exceedance and any-two-points rules, the values of Ch. 14's lines below 8.618 t (pyNA only) (details: the certification crate docs, limits.rs and compliance.rs). The summary on stderr is a note, not a warning: printed after the tables are written (not with --quiet), not counted as a warning nor listed in the manifest; the same text is `certification_summary.txt`.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         chapters(p)?;

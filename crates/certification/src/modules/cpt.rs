@@ -16,7 +16,7 @@
 //! `lateral`).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
@@ -127,22 +127,17 @@ fn stations(p: &Params) -> Result<Vec<f64>> {
     Ok((0..n).map(|i| from + step * i as f64).collect())
 }
 
-impl Cpt {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "CPT",
-        title: "certification reference points (ICAO Annex 16 Vol. I)",
-        section: "9.1",
-        summary: "The reference noise measurement points of ICAO Annex 16 Vol. I Ch. 3 §3.3.1 as an `observers` table for GEO. points = \"takeoff\": the flyover point on the extended centreline 6500 m from the start of roll, and the lateral line 450 m from the centreline as stations every lateral_step from lateral_from to lateral_to (distances from the start of roll) on the left (+y), right or both sides; CER then takes the maximum along the line. points = \"approach\": the approach point on the extended centreline 2000 m before threshold_x (120 m below a 3° path meeting the ground 300 m beyond the threshold). Microphones at `height` (1.2 m). Sources: 14 CFR 36 §B36.3, old §C36.3 (harmonised with the Annex), annex16-check rows 5–8. Output: observer, x_m, y_m, height_m, point; names flyover, approach, lateral_left_0001…, lateral_right_0001… in increasing x.",
-        params: PARAMS,
-        inputs: &[],
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Cpt {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "CPT",
+            title: "certification reference points (ICAO Annex 16 Vol. I)",
+            section: "9.1",
+            summary: "The reference noise measurement points of ICAO Annex 16 Vol. I Ch. 3 §3.3.1 as an `observers` table for GEO. points = \"takeoff\": the flyover point on the extended centreline 6500 m from the start of roll, and the lateral line 450 m from the centreline as stations every lateral_step from lateral_from to lateral_to (distances from the start of roll) on the left (+y), right or both sides; CER then takes the maximum along the line. points = \"approach\": the approach point on the extended centreline 2000 m before threshold_x (120 m below a 3° path meeting the ground 300 m beyond the threshold). Microphones at `height` (1.2 m). Sources: 14 CFR 36 §B36.3, old §C36.3 (harmonised with the Annex), annex16-check rows 5–8. Output: observer, x_m, y_m, height_m, point; names flyover, approach, lateral_left_0001…, lateral_right_0001… in increasing x.",
+            params: PARAMS,
+            inputs: &[],
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         match p.text("points")? {

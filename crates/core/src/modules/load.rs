@@ -12,7 +12,9 @@ use crate::error::{Error, Result};
 use crate::schema;
 use std::path::Path;
 
-use crate::module::{Context, Module, ParamDefault, ParamKind, ParamSpec, Params, TableSlot};
+use crate::module::{
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, TableSlot,
+};
 use crate::table::{Column, ColumnData, Table};
 use crate::units::{split_column_unit, Dim, UnitSystem};
 use crate::value::{Location, Value};
@@ -56,25 +58,20 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "the loaded table; named by `output` (default: the file's stem)",
 )];
 
-impl Load {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: crate::module::ModuleInfo = crate::module::ModuleInfo {
-        code: "LOAD",
-        title: "Load a table from CSV",
-        section: "data base",
-        summary:
-            "Reads a CSV file into a named table. Column names carry units as suffixes and are \
-         converted to SI; `columns` maps other headers (with optional `unit`), `constants` adds \
-         constant columns. Loaded tables are written out only with `write = true`.",
-        params: PARAMS,
-        inputs: &[],
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Load {
-    fn info(&self) -> &'static crate::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "LOAD",
+            title: "Load a table from CSV",
+            section: "data base",
+            summary:
+                "Reads a CSV file into a named table. Column names carry units as suffixes and are \
+             converted to SI; `columns` maps other headers (with optional `unit`), `constants` adds \
+             constant columns. Loaded tables are written out only with `write = true`.",
+            params: PARAMS,
+            inputs: &[],
+            outputs: OUTPUTS,
+        }
     }
     fn default_output_name(&self, params: &Params, _slot: &TableSlot) -> Result<String> {
         let file = params.text("file")?;

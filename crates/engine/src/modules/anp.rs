@@ -13,7 +13,7 @@
 //! M_inf in 0 … 1, δ_f in −90 … 90 deg).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{schema, Dim, Error, Result, Table};
 
@@ -52,23 +52,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "time_s, landing_gear, flap_deg, ambient_viscosity_kg_m_s, aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3",
 )];
 
-impl Anp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "ANP",
-        title: "Airframe Noise Parameters Module",
-        section: "4.5",
-        summary:
-            "The time parameters of the airframe noise methods, taken from the source variables: \
-         landing-gear position, flap setting, aircraft Mach number and the ambient speed of sound, \
-         density and viscosity (values as input, checked; gear and flap from parameters when the \
-         table lacks them, viscosity from Sutherland's law).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The gear and flap columns of ANP's source-variables table, or the
 /// keys that stand for them (run and check).
 fn gear_and_flap(table: &Table, p: &Params, rows: usize) -> Result<[Vec<f64>; 2]> {
@@ -91,8 +74,20 @@ fn gear_and_flap(table: &Table, p: &Params, rows: usize) -> Result<[Vec<f64>; 2]
 }
 
 impl Module for Anp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "ANP",
+            title: "Airframe Noise Parameters Module",
+            section: "4.5",
+            summary:
+                "The time parameters of the airframe noise methods, taken from the source variables: \
+             landing-gear position, flap setting, aircraft Mach number and the ambient speed of sound, \
+             density and viscosity (values as input, checked; gear and flap from parameters when the \
+             table lacks them, viscosity from Sutherland's law).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
         if role == "source_variables" {

@@ -15,7 +15,7 @@
 //! Parameter: `reference_area` A_e (0.01 … 10 m², default π/4; 4.2 has no
 //! Table I, the range is that of 4.4).
 
-use anopp_core::module::{Context, Module, ParamSpec, Params, TableSlot};
+use anopp_core::module::{Context, Module, ModuleInfo, ParamSpec, Params, TableSlot};
 use anopp_core::{Dim, Result, Table};
 
 use super::{
@@ -44,24 +44,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "time_s, entrance_mass_flow_kg_s, entrance_mass_flow_star, entrance_total_pressure_pa, entrance_total_pressure_star, entrance_total_temperature_k, entrance_total_temperature_star, exit_total_temperature_k, exit_total_temperature_star, aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3",
 )];
 
-impl Cnp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "CNP",
-        title: "Core Noise Parameters Module",
-        section: "4.2",
-        summary:
-            "Combustor parameters of the core noise method at each source time: the combustor \
-         entrance/exit state (a table by power setting and flight Mach number, dimensional or \
-         dimensionless) is interpolated bilinearly at the source variables' (π, M_inf); the \
-         entrance mass flow is referred to ρ_inf c_inf A_e (eq 1, ÷√1.4); entrance total \
-         pressure and temperature and exit total temperature pass through.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities CNP reads from its core-state table (run and check).
 fn core_state(st: &EngineState) -> Result<[Quantity; 4]> {
     Ok([
@@ -73,8 +55,21 @@ fn core_state(st: &EngineState) -> Result<[Quantity; 4]> {
 }
 
 impl Module for Cnp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "CNP",
+            title: "Core Noise Parameters Module",
+            section: "4.2",
+            summary:
+                "Combustor parameters of the core noise method at each source time: the combustor \
+             entrance/exit state (a table by power setting and flight Mach number, dimensional or \
+             dimensionless) is interpolated bilinearly at the source variables' (π, M_inf); the \
+             entrance mass flow is referred to ρ_inf c_inf A_e (eq 1, ÷√1.4); entrance total \
+             pressure and temperature and exit total temperature pass through.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
         match role {

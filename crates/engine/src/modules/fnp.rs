@@ -19,7 +19,7 @@
 //! 0.1 … 10 m, advisory), `humidity` (unused by FNP; not declared).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
@@ -59,25 +59,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "time_s, entrance_mass_flow_kg_s, entrance_mass_flow_star, exit_mass_flow_kg_s, exit_mass_flow_star, rotational_speed_hz, rotational_speed_star, temperature_rise_k, temperature_rise_star, aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3",
 )];
 
-impl Fnp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FNP",
-        title: "Fan Noise Parameters Module",
-        section: "4.1",
-        summary:
-            "Fan parameters of Heidmann's method at each source time: the fan entrance/exit state \
-         (a table by power setting and flight Mach number, dimensional or dimensionless) is \
-         interpolated bilinearly at the source variables' (π, M_inf); mass flows and rotational \
-         speed are referred to ρ_inf c_inf A_e and c_inf/D (eqs 1-2, ÷√1.4) and the total \
-         temperature rise is T_t,j − T_t,i (eq 3). Outputs are dimensional, with the \
-         dimensionless values beside them (_star).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities FNP reads from its fan-state table (run and check).
 #[allow(clippy::type_complexity)]
 fn fan_state(
@@ -105,8 +86,22 @@ fn fan_state(
 }
 
 impl Module for Fnp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FNP",
+            title: "Fan Noise Parameters Module",
+            section: "4.1",
+            summary:
+                "Fan parameters of Heidmann's method at each source time: the fan entrance/exit state \
+             (a table by power setting and flight Mach number, dimensional or dimensionless) is \
+             interpolated bilinearly at the source variables' (π, M_inf); mass flows and rotational \
+             speed are referred to ρ_inf c_inf A_e and c_inf/D (eqs 1-2, ÷√1.4) and the total \
+             temperature rise is T_t,j − T_t,i (eq 3). Outputs are dimensional, with the \
+             dimensionless values beside them (_star).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
         match role {

@@ -17,7 +17,7 @@
 //! error naming the row, never a supersonic or wrong root.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
@@ -70,23 +70,18 @@ fn thermo_err(e: crate::ThermoError) -> Error {
     Error::input(e.to_string())
 }
 
-impl Gas {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GAS",
-        title: "Gas Properties (thermodynamic utility)",
-        section: "7.1",
-        summary: "Gas-properties table of manual 7.1 for fuel-air mixtures: R*/R_air (eqs 1-5) and, against \
-         temperature, c_p/R, γ, h* (eq 11) and φ* (eq 16) from Table V as corrected in NOTES.",
-        params: GAS_PARAMS,
-        inputs: &[],
-        outputs: GAS_OUTPUTS,
-    };
-}
-
 impl Module for Gas {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GAS",
+            title: "Gas Properties (thermodynamic utility)",
+            section: "7.1",
+            summary: "Gas-properties table of manual 7.1 for fuel-air mixtures: R*/R_air (eqs 1-5) and, against \
+             temperature, c_p/R, γ, h* (eq 11) and φ* (eq 16) from Table V as corrected in NOTES.",
+            params: GAS_PARAMS,
+            inputs: &[],
+            outputs: GAS_OUTPUTS,
+        }
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
@@ -170,21 +165,6 @@ const FLO_OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "mach, static_pressure_pa, static_temperature_k, velocity_m_s, density_kg_m3, gamma",
 )];
 
-impl Flo {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FLO",
-        title: "Flow Variables (thermodynamic utility)",
-        section: "7.1",
-        summary: "From mass flow, total pressure and total temperature through an area: Mach number, static \
-         pressure and temperature, velocity and density, with constant γ (eqs 18-22) or variable γ \
-         (eqs 23-31); subsonic root by bracketing, an error past the choking mass flow of eq (18).",
-        params: FLO_PARAMS,
-        inputs: FLO_INPUTS,
-        outputs: FLO_OUTPUTS,
-    };
-}
-
 /// FLO's state columns: mass flow, total pressure and temperature, area,
 /// and the optional fuel-air ratio (run and check).
 #[allow(clippy::type_complexity)]
@@ -206,8 +186,18 @@ fn flow_states(t: &Table) -> Result<([&[f64]; 4], Option<&[f64]>)> {
 }
 
 impl Module for Flo {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FLO",
+            title: "Flow Variables (thermodynamic utility)",
+            section: "7.1",
+            summary: "From mass flow, total pressure and total temperature through an area: Mach number, static \
+             pressure and temperature, velocity and density, with constant γ (eqs 18-22) or variable γ \
+             (eqs 23-31); subsonic root by bracketing, an error past the choking mass flow of eq (18).",
+            params: FLO_PARAMS,
+            inputs: FLO_INPUTS,
+            outputs: FLO_OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
         match role {

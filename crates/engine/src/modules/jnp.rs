@@ -28,7 +28,7 @@
 //! equation, √γ_inf in eq (7).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Result, Table};
 
@@ -158,26 +158,6 @@ fn row(j: &JetParameters, sv: &SourceVariables, i: usize, area: f64) -> [f64; 16
     ]
 }
 
-impl Jnp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "JNP",
-        title: "Jet Noise Parameters Module",
-        section: "4.4",
-        summary:
-            "Fully expanded jet parameters at each source time for a single-stream or dual-stream \
-         (coannular) jet, with or without a plug: the nozzle flow state (a table by power setting \
-         and flight Mach number, dimensional or dimensionless) is interpolated bilinearly at the \
-         source variables' (π, M_inf); the jet expanded to ambient pressure gives Mach number, \
-         static temperature, density and velocity (constant γ, eqs 1-4, or variable γ, eqs 3-5 \
-         with the gas properties of 7.1), the fully expanded area (eq 7) and the equivalent and \
-         hydraulic diameters of the actual nozzles (eqs 8-10).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The streams JNP reads from its jet-state table (run and check).
 fn streams(st: &EngineState, dual: bool) -> Result<(Stream, Option<Stream>)> {
     let primary = Stream::read(st, "primary")?;
@@ -190,8 +170,23 @@ fn streams(st: &EngineState, dual: bool) -> Result<(Stream, Option<Stream>)> {
 }
 
 impl Module for Jnp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "JNP",
+            title: "Jet Noise Parameters Module",
+            section: "4.4",
+            summary:
+                "Fully expanded jet parameters at each source time for a single-stream or dual-stream \
+             (coannular) jet, with or without a plug: the nozzle flow state (a table by power setting \
+             and flight Mach number, dimensional or dimensionless) is interpolated bilinearly at the \
+             source variables' (π, M_inf); the jet expanded to ambient pressure gives Mach number, \
+             static temperature, density and velocity (constant γ, eqs 1-4, or variable γ, eqs 3-5 \
+             with the gas properties of 7.1), the fully expanded area (eq 7) and the equivalent and \
+             hydraulic diameters of the actual nozzles (eqs 8-10).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
         match role {

@@ -27,7 +27,7 @@
 //! the source time; temperatures must lie in the gas table's 100 … 2000 K.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Column, Dim, Result, Table};
 
@@ -85,24 +85,6 @@ pub(crate) fn method(name: &str) -> GammaMethod {
     }
 }
 
-impl Tnp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "TNP",
-        title: "Turbine Noise Parameters Module",
-        section: "4.3",
-        summary: "Turbine parameters at each source time: the turbine entrance/exit state (a table by power \
-         setting and flight Mach number) is interpolated bilinearly at the source variables' \
-         (π, M_inf); mass flow and rotational speed are referred (eqs 1-2, ÷√1.4); the exit \
-         static temperature follows from the exit flow function with constant specific heats \
-         (eqs 3-4) or variable specific heats (eqs 5-6, gas properties of 7.1 for the fuel-to-air \
-         ratio and humidity). Choked exit flow is an error.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities TNP reads from its turbine-state table (run and
 /// check): the required ones, and the optional exit mass flow.
 fn turbine_state(st: &EngineState) -> Result<([Quantity; 7], Option<Quantity>)> {
@@ -119,8 +101,21 @@ fn turbine_state(st: &EngineState) -> Result<([Quantity; 7], Option<Quantity>)> 
 }
 
 impl Module for Tnp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "TNP",
+            title: "Turbine Noise Parameters Module",
+            section: "4.3",
+            summary: "Turbine parameters at each source time: the turbine entrance/exit state (a table by power \
+             setting and flight Mach number) is interpolated bilinearly at the source variables' \
+             (π, M_inf); mass flow and rotational speed are referred (eqs 1-2, ÷√1.4); the exit \
+             static temperature follows from the exit flow function with constant specific heats \
+             (eqs 3-4) or variable specific heats (eqs 5-6, gas properties of 7.1 for the fuel-to-air \
+             ratio and humidity). Choked exit flow is an error.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
         match role {

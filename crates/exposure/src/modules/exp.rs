@@ -42,7 +42,7 @@
 use std::collections::BTreeSet;
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::value::{closest, Value};
 use anopp_core::{Column, Dim, Error, Result, Table};
@@ -216,29 +216,24 @@ fn grid_of(x: &[f64], y: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
     ok.then_some((xs, ys))
 }
 
-impl Exp {
-    /// The module's one declaration: code, section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "EXP",
-        title: "Airport Noise Exposure Module (anopp)",
-        section: "(anopp)",
-        summary: "Cumulative noise exposure of many operations on an FPT grid: each operation type is one FPT \
-         footprint (a flight path with its sources) with its numbers of events in the day (07-19 h), \
-         evening (19-23 h) and night (23-07 h). Per observer: cumulative SEL (energy sum), L_Aeq over \
-         each period (ISO 1996-1), L_den (Directive 2002/49/EC Annex I: evening +5 dB, night +10 dB), \
-         DNL (14 CFR Part 150 Appendix A: night +10 dB; evening events count as day) and the number of \
-         events with L_Amax above number_above (N70). A period without events is written as -100 dB. \
-         Contours with areas (flagged open where they leave the grid; the area is then a lower bound), \
-         GeoJSON and an SVG map, as FPT makes them. All footprints must share the observers.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Exp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "EXP",
+            title: "Airport Noise Exposure Module (anopp)",
+            section: "(anopp)",
+            summary: "Cumulative noise exposure of many operations on an FPT grid: each operation type is one FPT \
+             footprint (a flight path with its sources) with its numbers of events in the day (07-19 h), \
+             evening (19-23 h) and night (23-07 h). Per observer: cumulative SEL (energy sum), L_Aeq over \
+             each period (ISO 1996-1), L_den (Directive 2002/49/EC Annex I: evening +5 dB, night +10 dB), \
+             DNL (14 CFR Part 150 Appendix A: night +10 dB; evening events count as day) and the number of \
+             events with L_Amax above number_above (N70). A period without events is written as -100 dB. \
+             Contours with areas (flagged open where they leave the grid; the area is then a lower bound), \
+             GeoJSON and an SVG map, as FPT makes them. All footprints must share the observers.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         operations(p)?;

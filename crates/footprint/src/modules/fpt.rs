@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
@@ -194,25 +194,20 @@ fn rate_text(per_sec: f64) -> String {
     format!("{per_sec:.0}/s")
 }
 
-impl Fpt {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FPT",
-        title: "Noise Footprint Module (anopp)",
-        section: "2.2, 5.1, 6.1, 6.2",
-        summary: "EPNL, SEL, L_Amax and PNLTM at every observer of a rectangular or polar grid (or an observers \
-         table), computed per observer in parallel by the GEO, PRO, LEV and EFF methods without keeping \
-         spectra; mirror symmetry about the track when the path has no lateral motion; contour lines \
-         (marching squares) with the area enclosed by each level as tables, GeoJSON and an SVG map.",
-        params: &ALL_PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Fpt {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FPT",
+            title: "Noise Footprint Module (anopp)",
+            section: "2.2, 5.1, 6.1, 6.2",
+            summary: "EPNL, SEL, L_Amax and PNLTM at every observer of a rectangular or polar grid (or an observers \
+             table), computed per observer in parallel by the GEO, PRO, LEV and EFF methods without keeping \
+             spectra; mirror symmetry about the track when the path has no lateral motion; contour lines \
+             (marching squares) with the area enclosed by each level as tables, GeoJSON and an SVG map.",
+            params: &ALL_PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         anopp_core::limits::check_rows(

@@ -1,7 +1,7 @@
 //! EFF as a deck module (manual 6.2); see [`super`] for the tables.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::{Column, Table};
@@ -168,27 +168,22 @@ pub fn eff_options(p: &Params) -> Result<EffOptions> {
     })
 }
 
-impl Eff {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "EFF",
-        title: "Effective Noise Module",
-        section: "6.2",
-        summary: "EPNL by the ICAO Annex 16 sum EPNL = 10 log10((1/T0) Σ 10^(PNLT/10) Δt) over the 10-dB-down \
-         window (NOTES 6.2; T0 = 10 s), with PNLTM and its time, the window limits, the duration \
-         correction EPNL - PNLTM, SEL and L_Amax from the L_A history, and the initial and final PNLT \
-         (the manual's quality check). Uneven time steps weight each sample by half the interval to its \
-         neighbours. A window cut off by the record is flagged (complete = false) and warned about. \
-         Levels with a `component` column give one row per observer and component.",
-        params: EFF_PARAMS,
-        inputs: EFF_INPUTS,
-        outputs: EFF_OUTPUTS,
-    };
-}
-
 impl Module for Eff {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "EFF",
+            title: "Effective Noise Module",
+            section: "6.2",
+            summary: "EPNL by the ICAO Annex 16 sum EPNL = 10 log10((1/T0) Σ 10^(PNLT/10) Δt) over the 10-dB-down \
+             window (NOTES 6.2; T0 = 10 s), with PNLTM and its time, the window limits, the duration \
+             correction EPNL - PNLTM, SEL and L_Amax from the L_A history, and the initial and final PNLT \
+             (the manual's quality check). Uneven time steps weight each sample by half the interval to its \
+             neighbours. A window cut off by the record is flagged (complete = false) and warned about. \
+             Levels with a `component` column give one row per observer and component.",
+            params: EFF_PARAMS,
+            inputs: EFF_INPUTS,
+            outputs: EFF_OUTPUTS,
+        }
     }
     /// A LOADed levels table (a measured PNLT history) is read as run
     /// reads it.

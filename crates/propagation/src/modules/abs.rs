@@ -21,7 +21,7 @@
 use anopp_core::bands::{band_range, Band};
 use anopp_core::csvio::read_csv;
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema::{self, real_column};
 use anopp_core::table::{Column, ColumnData, Table};
@@ -350,27 +350,22 @@ pub fn user_absorption_table(
         )))
 }
 
-impl Abs {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "ABS",
-        title: "Atmospheric Absorption Module",
-        section: "3.1",
-        summary: "Absorption coefficient by altitude and 1/3-octave band from the atmosphere table: the point \
-         value (eq 2: classical, rotational, O2 and N2 vibrational relaxation) and its average from the \
-         ground to each altitude (eq 15), which propagation uses. Methods: ansi-s1.26-1978 (the \
-         manual's equations, default), iso-9613-1 (ISO 9613-1:1993 = ANSI S1.26-1995), sae-arp-866a \
-         (SAE ARP 866A, the method of ANOPP's STCA tables). A user table (`file`) can replace the \
-         computation.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Abs {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "ABS",
+            title: "Atmospheric Absorption Module",
+            section: "3.1",
+            summary: "Absorption coefficient by altitude and 1/3-octave band from the atmosphere table: the point \
+             value (eq 2: classical, rotational, O2 and N2 vibrational relaxation) and its average from the \
+             ground to each altitude (eq 15), which propagation uses. Methods: ansi-s1.26-1978 (the \
+             manual's equations, default), iso-9613-1 (ISO 9613-1:1993 = ANSI S1.26-1995), sae-arp-866a \
+             (SAE ARP 866A, the method of ANOPP's STCA tables). A user table (`file`) can replace the \
+             computation.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         bands_from_params(p)?;

@@ -28,7 +28,7 @@
 
 use anopp_core::flight_path::FlightPath;
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema::{self, real_column};
 use anopp_core::table::{Column, Table};
@@ -322,26 +322,21 @@ pub fn geometry_options(p: &Params) -> Result<GeometryOptions> {
     })
 }
 
-impl Geo {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GEO",
-        title: "Geometry Module",
-        section: "2.2",
-        summary: "Source-to-observer distance, polar and azimuthal directivity angles in each source coordinate \
-         system (body, wind, and user systems with Euler angles and a position offset), and elevation \
-         angle, on an even reception-time grid with the emission time of each point solved from \
-         t_o = t_e + r/c̄ (eq 20, NOTES 2.2), over the window where spherical spreading keeps the level \
-         within ΔdB of the closest approach (eqs 6-14).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Geo {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GEO",
+            title: "Geometry Module",
+            section: "2.2",
+            summary: "Source-to-observer distance, polar and azimuthal directivity angles in each source coordinate \
+             system (body, wind, and user systems with Euler angles and a position offset), and elevation \
+             angle, on an even reception-time grid with the emission time of each point solved from \
+             t_o = t_e + r/c̄ (eq 20, NOTES 2.2), over the window where spherical spreading keeps the level \
+             within ΔdB of the closest approach (eqs 6-14).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         if p.raw("observers")?.is_some() {

@@ -24,7 +24,7 @@
 //! edges (beyond the last dip G is taken as constant, manual 3.2).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::{Column, Table};
@@ -212,25 +212,20 @@ pub fn ground_table_from_table(t: &Table) -> Result<GroundTable> {
     })
 }
 
-impl Gra {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GRA",
-        title: "Ground Reflection and Attenuation Module",
-        section: "3.2",
-        summary: "Chien-Soroka spherical-wave ground reflection over a locally reacting surface with the \
-         Delany-Bazley admittance (eqs 2-14), averaged over N_b subbands with incoherence a (eq 18), or a \
-         hard surface (eq 19). Writes the ground-effects factor G tabulated against kΔr (N_d dips \
-         resolved), cos θ, η = 2πρf/σ and kr₂. Propagation can evaluate G directly instead.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Gra {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GRA",
+            title: "Ground Reflection and Attenuation Module",
+            section: "3.2",
+            summary: "Chien-Soroka spherical-wave ground reflection over a locally reacting surface with the \
+             Delany-Bazley admittance (eqs 2-14), averaged over N_b subbands with incoherence a (eq 18), or a \
+             hard surface (eq 19). Writes the ground-effects factor G tabulated against kΔr (N_d dips \
+             resolved), cos θ, η = 2πρf/σ and kr₂. Propagation can evaluate G directly instead.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         ground_effect_from_params(p, 1.225)?;

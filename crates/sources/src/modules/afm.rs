@@ -49,7 +49,7 @@
 use anopp_core::bands::{band_range, Band};
 use anopp_core::grid::interp1;
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::{Dim, Error, Result, Table};
@@ -536,32 +536,27 @@ fn flight_states(t: &Table, p: &Params) -> Result<Vec<(f64, FlightState)>> {
     Ok(out)
 }
 
-impl Afm {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "AFM",
-        title: "Airframe Noise Module (Fink)",
-        section: "8.8",
-        summary: "Fink's airframe noise, the sum of the chosen components: wing, horizontal- and vertical-tail trailing edges \
-         (eqs 5-12; K = 7.075e-6 clean, 4.464e-5 not clean; trailing-edge spectrum as NASA's ANOPP pairs it: \
-         delta wing 0.613(10S)^4((10S)^1.35+0.5)^-4, conventional 0.485(10S)^4((10S)^1.5+0.5)^-4, the reverse of \
-         Fink's report, so these two are not normalised (band sums about 1.27 and 0.79); horizontal tail always \
-         conventional), leading-edge slats (eqs 4, 13), trailing-edge flaps of 1-2 or 3 slots (eqs 14-19), nose and \
-         main gear of 1, 2 or 4 wheels (eqs 20-29, strut constant 2.753e-4 as in pyNA's code, its docs print \
-         2.735e-4; gear noise scaled by I_lg). <p²>* = Π* D F/(4π r_s*² (1 − M cos θ)^4), r_s* = r_s/b_w, × (ρc²)². \
-         θ from the flight direction, φ = 0 below. No noise at M = 0 (written −100 dB). An optional calibration \
-         table (band, θ, linear factor) applies to the `calibrate` components. Input: ANP's airframe parameters \
-         or a trajectory's flight state; geometry as keys. Output in the source-table form PRO reads, with phi_deg \
-         when `azimuths` is given. Departures and sources: crates/sources/src/airframe/mod.rs.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Afm {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "AFM",
+            title: "Airframe Noise Module (Fink)",
+            section: "8.8",
+            summary: "Fink's airframe noise, the sum of the chosen components: wing, horizontal- and vertical-tail trailing edges \
+             (eqs 5-12; K = 7.075e-6 clean, 4.464e-5 not clean; trailing-edge spectrum as NASA's ANOPP pairs it: \
+             delta wing 0.613(10S)^4((10S)^1.35+0.5)^-4, conventional 0.485(10S)^4((10S)^1.5+0.5)^-4, the reverse of \
+             Fink's report, so these two are not normalised (band sums about 1.27 and 0.79); horizontal tail always \
+             conventional), leading-edge slats (eqs 4, 13), trailing-edge flaps of 1-2 or 3 slots (eqs 14-19), nose and \
+             main gear of 1, 2 or 4 wheels (eqs 20-29, strut constant 2.753e-4 as in pyNA's code, its docs print \
+             2.735e-4; gear noise scaled by I_lg). <p²>* = Π* D F/(4π r_s*² (1 − M cos θ)^4), r_s* = r_s/b_w, × (ρc²)². \
+             θ from the flight direction, φ = 0 below. No noise at M = 0 (written −100 dB). An optional calibration \
+             table (band, θ, linear factor) applies to the `calibrate` components. Input: ANP's airframe parameters \
+             or a trajectory's flight state; geometry as keys. Output in the source-table form PRO reads, with phi_deg \
+             when `azimuths` is given. Departures and sources: crates/sources/src/airframe/mod.rs.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         setup(p)?;

@@ -27,7 +27,7 @@
 
 use anopp_core::bands::{band_range, Band};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::{Column, Dim, Error, Result, Table};
@@ -193,41 +193,6 @@ fn column<'a>(t: &'a Table, name: &str, positive: bool) -> Result<&'a [f64]> {
     Ok(v)
 }
 
-impl Fan {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FAN",
-        title: "Fan Noise Module (Heidmann; GE, AlliedSignal revisions)",
-        section: "8.1",
-        summary: "Fan noise by Heidmann's method (TM X-71763; Part 2 §8.1) at each source time and polar \
-         angle: inlet and discharge broadband, inlet and discharge rotor–stator tones and \
-         combination tones, L = T + F1(M_r, M_d) + F2(RSS) + F3(θ) + C(IGV) with the base term \
-         T = 10 log10[(ΔT/1 °R)² (ṁ/1 lbm/s)/(r_s/1 m)²] − 40 log10(1 − M∞cos θ) + 20 log10[ρ∞c∞²/ρ_sl c_sl²] \
-         (ANOPP's units and ambient scaling; `sources::fan` gives the evidence), broadband \
-         shape FLOG(f/f_b), tones at h·f_b (f_b = BN/(1 − M∞cos θ)) with the cut-off rule and \
-         harmonic fall-off, each put whole in the band containing it (ANOPP's trapezoidal \
-         filter, w = 1). Constants per component family by `broadband_method` and `tone_method`: \
-         Heidmann (1979 inlet-tone form by default), GE large fan (NASA CR-195480, with flight \
-         clean-up tables), AlliedSignal (NASA CR-198300); all as tabulated in the MIT-licensed \
-         pyNA code (no primary report was readable), with the departures listed in \
-         `sources::fan`: Heidmann's combination-tone breaks where its lines meet (1.146, 1.322, \
-         1.61, not pyNA's discontinuous 1.14, 1.25), combination tones on the inlet only, \
-         Krejsa's variant left out (report not identified). Derived: M_t = πND/c∞, \
-         M_x = ṁ/(ρ∞c∞A_f), M_r = √(M_t² + M_x²). Levels lossless at `source_radius`, for \
-         `engines` engines; outside 0…180° or the band range nothing is computed. A source \
-         time with ΔT ≤ 0 or ṁ = 0 radiates nothing (−100 dB). The GE flight clean-up is \
-         applied to clean inflow (no inlet distortion), as pyNA's comments describe the method \
-         (its code applies it only with distortion); the AlliedSignal discharge-broadband directivity has 0 dB at θ = 0° as tabulated there. \
-         Evidence for the units and the scaling: on the STCA takeoff (deck \
-         decks/validation/stca_fan_source.toml) the fan-discharge EPNL comes out +0.25 / +0.18 \
-         EPNdB from NASA ANOPP's (lateral / flyover), +0.58 / +0.94 without the ambient scaling, \
-         and SI reference units would put it about 8.5 EPNdB low.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The operating columns FAN reads from its `fan` table, row by row:
 /// time, mass flow, rotational speed, temperature rise, flight Mach, sound
 /// speed, density (run and check).
@@ -272,8 +237,38 @@ fn fan_columns(t: &Table) -> Result<(Vec<f64>, [&[f64]; 6])> {
 }
 
 impl Module for Fan {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FAN",
+            title: "Fan Noise Module (Heidmann; GE, AlliedSignal revisions)",
+            section: "8.1",
+            summary: "Fan noise by Heidmann's method (TM X-71763; Part 2 §8.1) at each source time and polar \
+             angle: inlet and discharge broadband, inlet and discharge rotor–stator tones and \
+             combination tones, L = T + F1(M_r, M_d) + F2(RSS) + F3(θ) + C(IGV) with the base term \
+             T = 10 log10[(ΔT/1 °R)² (ṁ/1 lbm/s)/(r_s/1 m)²] − 40 log10(1 − M∞cos θ) + 20 log10[ρ∞c∞²/ρ_sl c_sl²] \
+             (ANOPP's units and ambient scaling; `sources::fan` gives the evidence), broadband \
+             shape FLOG(f/f_b), tones at h·f_b (f_b = BN/(1 − M∞cos θ)) with the cut-off rule and \
+             harmonic fall-off, each put whole in the band containing it (ANOPP's trapezoidal \
+             filter, w = 1). Constants per component family by `broadband_method` and `tone_method`: \
+             Heidmann (1979 inlet-tone form by default), GE large fan (NASA CR-195480, with flight \
+             clean-up tables), AlliedSignal (NASA CR-198300); all as tabulated in the MIT-licensed \
+             pyNA code (no primary report was readable), with the departures listed in \
+             `sources::fan`: Heidmann's combination-tone breaks where its lines meet (1.146, 1.322, \
+             1.61, not pyNA's discontinuous 1.14, 1.25), combination tones on the inlet only, \
+             Krejsa's variant left out (report not identified). Derived: M_t = πND/c∞, \
+             M_x = ṁ/(ρ∞c∞A_f), M_r = √(M_t² + M_x²). Levels lossless at `source_radius`, for \
+             `engines` engines; outside 0…180° or the band range nothing is computed. A source \
+             time with ΔT ≤ 0 or ṁ = 0 radiates nothing (−100 dB). The GE flight clean-up is \
+             applied to clean inflow (no inlet distortion), as pyNA's comments describe the method \
+             (its code applies it only with distortion); the AlliedSignal discharge-broadband directivity has 0 dB at θ = 0° as tabulated there. \
+             Evidence for the units and the scaling: on the STCA takeoff (deck \
+             decks/validation/stca_fan_source.toml) the fan-discharge EPNL comes out +0.25 / +0.18 \
+             EPNdB from NASA ANOPP's (lateral / flyover), +0.58 / +0.94 without the ambient scaling, \
+             and SI reference units would put it about 8.5 EPNdB low.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         bands(p)?;

@@ -16,7 +16,7 @@
 //! found).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
@@ -82,26 +82,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
 )];
 
-impl Gecor {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GECOR",
-        title: "Combustion Noise Module (GE)",
-        section: "8.2",
-        summary: "Broadband combustor noise by the GE method (manual 8.2): Π* = 8.85e-7 ṁ_i* \
-         ((T_t,j* − T_t,i*)/T_t,i*)² p_t,i*² g_TT (eq 3) with the GE turbine transmission loss \
-         g_TT = ΔT_des*⁻⁴ (or the P&W loss as an option); ⟨p²⟩* = Π*/(4π r_s*²) D(θ) S(f/f_p) \
-         (1 − M∞cos θ)⁻⁴, f_p = 400 Hz/(1 − M∞cos θ) (eqs 1, 4; Tables II, III, linear, held at \
-         the ends); times the number of engines and (ρ∞c∞²)². Departure: log10 D(170°) = −0.76 \
-         instead of the tabulated −0.80 by default, as NASA ANOPP's STCA core spectra show (0.385 \
-         dB above the table there in every band, at M∞ = 0 too). Validated against those spectra \
-         (tests/sources_jet_core.rs).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities run reads (by these entries) from the `core_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
 const CORE_QUANTITIES: [Quantity; 4] = [
@@ -124,8 +104,23 @@ const CORE_QUANTITIES: [Quantity; 4] = [
 ];
 
 impl Module for Gecor {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GECOR",
+            title: "Combustion Noise Module (GE)",
+            section: "8.2",
+            summary: "Broadband combustor noise by the GE method (manual 8.2): Π* = 8.85e-7 ṁ_i* \
+             ((T_t,j* − T_t,i*)/T_t,i*)² p_t,i*² g_TT (eq 3) with the GE turbine transmission loss \
+             g_TT = ΔT_des*⁻⁴ (or the P&W loss as an option); ⟨p²⟩* = Π*/(4π r_s*²) D(θ) S(f/f_p) \
+             (1 − M∞cos θ)⁻⁴, f_p = 400 Hz/(1 − M∞cos θ) (eqs 1, 4; Tables II, III, linear, held at \
+             the ends); times the number of engines and (ρ∞c∞²)². Departure: log10 D(170°) = −0.76 \
+             instead of the tabulated −0.80 by default, as NASA ANOPP's STCA core spectra show (0.385 \
+             dB above the table there in every band, at M∞ = 0 too). Validated against those spectra \
+             (tests/sources_jet_core.rs).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)

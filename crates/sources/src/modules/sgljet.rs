@@ -17,7 +17,7 @@
 //! listing that confirms it.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
@@ -64,27 +64,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
 )];
 
-impl Sgljet {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SGLJET",
-        title: "Single-Stream Circular Jet Noise Module",
-        section: "8.4",
-        summary: "Shock-free mixing noise of a single circular jet with flight effects by the SAE ARP 876 \
-         method (manual 8.4): acoustic power Π* = 6.67e-5 ρ*^ω V*⁸ P(V*) (eq 3; Tables II, III), \
-         directivity D(θ, V*) (Table IV), Strouhal number S = f*D_j*/(ξ(V* − M∞)) with ξ of Table V, \
-         spectral function F(S, θ, T_t*, V*) (Table VI, quadrilinear), forward-velocity index m(θ) \
-         (Table VII); ⟨p²⟩* = Π* A*/(4π r_s*²) D F (1 − M∞cos(θ − δ))⁻¹ ((V* − M∞)/V*)^m (eq 8), \
-         times the number of engines and (ρ∞c∞²)². Tables from pyNA (MIT), which cites Part 2. \
-         Outside a table the value is held at its edge and a warning counts the lookups (pyNA \
-         extrapolates F linearly in T_t* instead: a departure). V* ≤ M∞ is an error. Validated \
-         against NASA ANOPP's STCA jet spectra (tests/sources_jet_core.rs).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
 const JET_QUANTITIES: [Quantity; 4] = [
@@ -99,8 +78,24 @@ const JET_QUANTITIES: [Quantity; 4] = [
 ];
 
 impl Module for Sgljet {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SGLJET",
+            title: "Single-Stream Circular Jet Noise Module",
+            section: "8.4",
+            summary: "Shock-free mixing noise of a single circular jet with flight effects by the SAE ARP 876 \
+             method (manual 8.4): acoustic power Π* = 6.67e-5 ρ*^ω V*⁸ P(V*) (eq 3; Tables II, III), \
+             directivity D(θ, V*) (Table IV), Strouhal number S = f*D_j*/(ξ(V* − M∞)) with ξ of Table V, \
+             spectral function F(S, θ, T_t*, V*) (Table VI, quadrilinear), forward-velocity index m(θ) \
+             (Table VII); ⟨p²⟩* = Π* A*/(4π r_s*²) D F (1 − M∞cos(θ − δ))⁻¹ ((V* − M∞)/V*)^m (eq 8), \
+             times the number of engines and (ρ∞c∞²)². Tables from pyNA (MIT), which cites Part 2. \
+             Outside a table the value is held at its edge and a warning counts the lookups (pyNA \
+             extrapolates F linearly in T_t* instead: a departure). V* ≤ M∞ is an error. Validated \
+             against NASA ANOPP's STCA jet spectra (tests/sources_jet_core.rs).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)

@@ -10,7 +10,7 @@
 //! Output `source_noise` as SGLJET's.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
@@ -64,26 +64,6 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
 )];
 
-impl Shkjet {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SHKJET",
-        title: "Circular Jet Shock-Cell Noise Module",
-        section: "8.5",
-        summary: "Broadband shock-associated noise of an imperfectly expanded circular jet, only where the \
-         fully expanded jet Mach number M_j > 1 (manual 8.5): ⟨p²⟩* = 1.92e-3 A*/(4π r_s*²) (1 + W) \
-         (1 − M∞cos(θ − δ))⁻⁴ β^η H(σ) (eq 1), β = √(M_j² − 1), η by eq 5, σ = 7.80 β (1 − M∞cos θ) \
-         √A* f* (eq 3), W the band-averaged interference of N_s shock cells (eqs 6-7, without the \
-         printed equation's extra b, which would break the coherent bound 1 + W ≤ N_s), C of \
-         Table II read as C (a correlation coefficient, ≤ 1), log10 H of Table III (−0.2 for T_t* < \
-         1.1, extrapolated linearly beyond the table with a warning); times the number of engines \
-         and (ρ∞c∞²)². Elsewhere the levels are the −200 dB floor.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
 const JET_QUANTITIES: [Quantity; 4] = [
@@ -98,8 +78,23 @@ const JET_QUANTITIES: [Quantity; 4] = [
 ];
 
 impl Module for Shkjet {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SHKJET",
+            title: "Circular Jet Shock-Cell Noise Module",
+            section: "8.5",
+            summary: "Broadband shock-associated noise of an imperfectly expanded circular jet, only where the \
+             fully expanded jet Mach number M_j > 1 (manual 8.5): ⟨p²⟩* = 1.92e-3 A*/(4π r_s*²) (1 + W) \
+             (1 − M∞cos(θ − δ))⁻⁴ β^η H(σ) (eq 1), β = √(M_j² − 1), η by eq 5, σ = 7.80 β (1 − M∞cos θ) \
+             √A* f* (eq 3), W the band-averaged interference of N_s shock cells (eqs 6-7, without the \
+             printed equation's extra b, which would break the coherent bound 1 + W ≤ N_s), C of \
+             Table II read as C (a correlation coefficient, ≤ 1), log10 H of Table III (−0.2 for T_t* < \
+             1.1, extrapolated linearly beyond the table with a warning); times the number of engines \
+             and (ρ∞c∞²)². Elsewhere the levels are the −200 dB floor.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)

@@ -10,7 +10,7 @@
 use anopp_core::field;
 use anopp_core::fill::{self, Field};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::Table;
@@ -504,33 +504,28 @@ pub fn fli_tables_from(
     })
 }
 
-impl Fli {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FLI",
-        title: "Flight Dynamics Module",
-        section: "2.3",
-        summary:
-            "Two-degree-of-freedom flight dynamics (eqs 1-10, dimensionless eqs 11-17) under the \
-         control table `controls` (time_s, alpha_deg, flap_deg, power_setting; linear in time) and \
-         gear_retraction_time: ground roll with friction τ (eq 3), lift-off when the ground force \
-         vanishes, lift/drag from lift_drag (alpha_deg, flap_deg, optional height_span h/b for \
-         ground effect, cl, cd) plus gear_drag (cl, cd_gear, optional), thrust from the \
-         dimensionless engine_performance table (power_setting, mach, air_flow, fuel_flow, \
-         specific_thrust; eqs 4/5), mass decreasing by the fuel flow (eqs 8/14). RK4 with \
-         step-doubling error control, output every dt; ends at final_time or when speed, x or \
-         height reaches final_speed, final_x, final_altitude. source_variables rows at the control \
-         times, gear retraction and every ΔV (delta_v) of speed change. Defaults from Table I of \
-         2.3; eqs (10), (12), (14) reconstructed (see the crate docs).",
-        params: FLI_PARAMS,
-        inputs: FLI_INPUTS,
-        outputs: super::OUTPUTS,
-    };
-}
-
 impl Module for Fli {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FLI",
+            title: "Flight Dynamics Module",
+            section: "2.3",
+            summary:
+                "Two-degree-of-freedom flight dynamics (eqs 1-10, dimensionless eqs 11-17) under the \
+             control table `controls` (time_s, alpha_deg, flap_deg, power_setting; linear in time) and \
+             gear_retraction_time: ground roll with friction τ (eq 3), lift-off when the ground force \
+             vanishes, lift/drag from lift_drag (alpha_deg, flap_deg, optional height_span h/b for \
+             ground effect, cl, cd) plus gear_drag (cl, cd_gear, optional), thrust from the \
+             dimensionless engine_performance table (power_setting, mach, air_flow, fuel_flow, \
+             specific_thrust; eqs 4/5), mass decreasing by the fuel flow (eqs 8/14). RK4 with \
+             step-doubling error control, output every dt; ends at final_time or when speed, x or \
+             height reaches final_speed, final_x, final_altitude. source_variables rows at the control \
+             times, gear retraction and every ΔV (delta_v) of speed change. Defaults from Table I of \
+             2.3; eqs (10), (12), (14) reconstructed (see the crate docs).",
+            params: FLI_PARAMS,
+            inputs: FLI_INPUTS,
+            outputs: super::OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         fli_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
