@@ -18,6 +18,7 @@ use crate::error::{Error, Result};
 use crate::module::{ParamDefault, ParamSpec, Params, Severity};
 
 /// How a declared parameter reaches its settings struct.
+// Clone and Copy by hand: derived, they would ask `T: Copy` of the struct.
 pub enum Access<T: 'static> {
     /// A number in SI: read and written by [`fill`], checked by [`check`].
     Real(fn(&T) -> f64, fn(&mut T) -> &mut f64),
@@ -36,6 +37,13 @@ pub enum Access<T: 'static> {
     Adapter,
 }
 
+impl<T> Clone for Access<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Access<T> {}
+
 /// A deck parameter and the settings-struct field it fills.
 pub struct Field<T: 'static> {
     pub spec: ParamSpec,
@@ -44,6 +52,13 @@ pub struct Field<T: 'static> {
     pub name: &'static str,
     pub access: Access<T>,
 }
+
+impl<T> Clone for Field<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Field<T> {}
 
 impl<T> Field<T> {
     /// A parameter the adapter reads itself; `name` is the field (or
@@ -119,6 +134,33 @@ pub const fn specs<T, const N: usize>(fields: &[Field<T>]) -> [ParamSpec; N] {
         out[i] = fields[i].spec;
         i += 1;
     }
+    out
+}
+
+/// Field lists joined at compile time, for fields several modules declare
+/// alike (the trajectory modules' source-update criteria): `N` must be the
+/// sum of the parts' lengths.
+pub const fn join<T, const N: usize>(parts: &[&[Field<T>]]) -> [Field<T>; N] {
+    let mut out = [Field::adapter(
+        "",
+        ParamSpec::new(
+            "",
+            crate::module::ParamKind::Any,
+            ParamDefault::Optional,
+            "",
+        ),
+    ); N];
+    let (mut k, mut p) = (0, 0);
+    while p < parts.len() {
+        let mut i = 0;
+        while i < parts[p].len() {
+            out[k] = parts[p][i];
+            k += 1;
+            i += 1;
+        }
+        p += 1;
+    }
+    assert!(k == N, "fill::join: N is not the sum of the parts' lengths");
     out
 }
 

@@ -21,7 +21,8 @@ use super::*;
 /// segment lists required; others as listed by `anopp explain JLD`.
 pub struct Jld;
 
-pub(crate) const JLD_FIELDS: &[Field<JldInputs>] = &[
+/// JLD's own fields; [`JLD_FIELDS`] adds the source-update criteria.
+const JLD_OWN_FIELDS: &[Field<JldInputs>] = &[
     Field::list(
         "segments.start_altitude_m",
         ParamSpec::new(
@@ -107,7 +108,8 @@ pub(crate) const JLD_FIELDS: &[Field<JldInputs>] = &[
             "reverse_power",
             ParamKind::Real(Dim::None),
             ParamDefault::Real(0.0),
-            "thrust-reverser power setting Π_RV on the rollout (negative: reverse thrust at |Π_RV|)",
+            "thrust-reverser power setting Π_RV on the rollout (negative: reverse thrust at \
+             |Π_RV|)",
         )
     ),
     field!(
@@ -198,29 +200,11 @@ pub(crate) const JLD_FIELDS: &[Field<JldInputs>] = &[
             "time at the start of the approach",
         )
     ),
-    field!(
-        JldInputs,
-        dt_s,
-        DT
-    ),
-    field!(
-        JldInputs,
-        runway_altitude_m,
-        RUNWAY_ALTITUDE
-    ),
-    Field::adapter(
-        "source_update.delta_mach",
-        DELTA_MACH
-    ),
-    Field::adapter(
-        "source_update.ambient_relative",
-        AMBIENT_UPDATE
-    ),
-    Field::adapter(
-        "source_update.delta_power",
-        DELTA_POWER
-    ),
+    field!(JldInputs, dt_s, DT),
+    field!(JldInputs, runway_altitude_m, RUNWAY_ALTITUDE),
 ];
+pub(crate) const JLD_FIELDS: &[Field<JldInputs>] =
+    &fill::join::<_, 21>(&[JLD_OWN_FIELDS, &source_update_fields::<_, 3>()]);
 
 const JLD_PARAMS: &[ParamSpec] = &fill::specs::<JldInputs, 21>(JLD_FIELDS);
 
@@ -281,28 +265,23 @@ pub fn jld_inputs(p: &Params, zref: f64) -> Result<JldInputs> {
     Ok(inputs)
 }
 
-impl Jld {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "JLD",
-        title: "Jet Landing Module",
-        section: "2.5",
-        summary: "Jet landing: approach segments at constant speed and flight-path angle (segment_altitude, \
-         segment_angle, segment_speed; start x from eqs 8/9, x = 0 at the threshold), α by \
-         inverting C_L = W cos θ/(½ρV²A_w) in the lift_drag table (eqs 12/13), thrust from eq (14) \
-         and the power setting from engine_thrust, landing flap and gear at gear_altitude, \
-         touchdown on the last segment's line, rollout (eqs 17/18) with rolling friction and \
-         reverse_power to final_speed. Tables as for JTO. No Table I in the manual: defaults and \
-         ranges are this implementation's.",
-        params: JLD_PARAMS,
-        inputs: JLD_INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Jld {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "JLD",
+            title: "Jet Landing Module",
+            section: "2.5",
+            summary: "Jet landing: approach segments at constant speed and flight-path angle (segment_altitude, \
+             segment_angle, segment_speed; start x from eqs 8/9, x = 0 at the threshold), α by \
+             inverting C_L = W cos θ/(½ρV²A_w) in the lift_drag table (eqs 12/13), thrust from eq (14) \
+             and the power setting from engine_thrust, landing flap and gear at gear_altitude, \
+             touchdown on the last segment's line, rollout (eqs 17/18) with rolling friction and \
+             reverse_power to final_speed. Tables as for JTO. No Table I in the manual: defaults and \
+             ranges are this implementation's.",
+            params: JLD_PARAMS,
+            inputs: JLD_INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         jld_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;

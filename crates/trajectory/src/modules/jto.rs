@@ -30,7 +30,8 @@ use super::*;
 /// `cutback_altitude` is given, the turn when `turn_altitude` is given.
 pub struct Jto;
 
-pub(crate) const JTO_FIELDS: &[Field<JtoInputs>] = &[
+/// JTO's own fields; [`JTO_FIELDS`] adds the source-update criteria.
+const JTO_OWN_FIELDS: &[Field<JtoInputs>] = &[
     field!(
         JtoInputs,
         weight_n,
@@ -201,7 +202,8 @@ pub(crate) const JTO_FIELDS: &[Field<JtoInputs>] = &[
             "initial_altitude",
             ParamKind::Real(Dim::Length),
             ParamDefault::Real(0.0),
-            "height of the source above the runway on the ground roll z_i (the manual recommends > 0)",
+            "height of the source above the runway on the ground roll z_i (the manual recommends \
+             > 0)",
         )
         .range(0.0, 100.0, Severity::Error)
     ),
@@ -301,44 +303,14 @@ pub(crate) const JTO_FIELDS: &[Field<JtoInputs>] = &[
         .range(-360.0, 360.0, Severity::Error),
         |s: &JtoInputs| s.turn.map(|g| g.final_heading_deg),
     ),
-    field!(
-        JtoInputs,
-        dt_s,
-        DT
-    ),
-    field!(
-        JtoInputs,
-        tolerance,
-        TOLERANCE
-    ),
-    field!(
-        JtoInputs,
-        min_step_s,
-        MIN_STEP
-    ),
-    field!(
-        JtoInputs,
-        max_step_s,
-        MAX_STEP
-    ),
-    field!(
-        JtoInputs,
-        runway_altitude_m,
-        RUNWAY_ALTITUDE
-    ),
-    Field::adapter(
-        "source_update.delta_mach",
-        DELTA_MACH
-    ),
-    Field::adapter(
-        "source_update.ambient_relative",
-        AMBIENT_UPDATE
-    ),
-    Field::adapter(
-        "source_update.delta_power",
-        DELTA_POWER
-    ),
+    field!(JtoInputs, dt_s, DT),
+    field!(JtoInputs, tolerance, TOLERANCE),
+    field!(JtoInputs, min_step_s, MIN_STEP),
+    field!(JtoInputs, max_step_s, MAX_STEP),
+    field!(JtoInputs, runway_altitude_m, RUNWAY_ALTITUDE),
 ];
+pub(crate) const JTO_FIELDS: &[Field<JtoInputs>] =
+    &fill::join::<_, 33>(&[JTO_OWN_FIELDS, &source_update_fields::<_, 3>()]);
 
 const JTO_PARAMS: &[ParamSpec] = &fill::specs::<JtoInputs, 33>(JTO_FIELDS);
 
@@ -374,32 +346,27 @@ pub fn jto_inputs(p: &Params, zref: f64) -> Result<JtoInputs> {
     Ok(inputs)
 }
 
-impl Jto {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "JTO",
-        title: "Jet Takeoff Module",
-        section: "2.4",
-        summary:
-            "Jet takeoff from the 2-DOF equations of motion (eqs 17-20, RK4 with step control to \
-         tolerance between min_step and max_step): ground roll from brake release, rotation at \
-         rotation_speed at rotation_rate to max_alpha, lift-off when the ground force (eq 24) \
-         vanishes, gear up 3 s after lift-off with the drag blend of eq (26), the four climb \
-         conditions (eqs 31/32), steady climb (eq 33), optional cutback (cutback_altitude, eqs \
-         42-44) and steady turn (turn_altitude, eqs 45-52), ending at max_x, max_altitude or \
-         max_time. Tables lift_drag (alpha_deg, flap_deg, cl, cd), gear_drag (cl, cd_gear), \
-         engine_thrust (power_setting, mach, thrust_n per engine), atmosphere. Rotation below \
-         stall or an unattainable climb angle are errors giving what is attainable. No Table I \
-         in the manual: defaults and ranges are this implementation's.",
-        params: JTO_PARAMS,
-        inputs: JTO_INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Jto {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "JTO",
+            title: "Jet Takeoff Module",
+            section: "2.4",
+            summary:
+                "Jet takeoff from the 2-DOF equations of motion (eqs 17-20, RK4 with step control to \
+             tolerance between min_step and max_step): ground roll from brake release, rotation at \
+             rotation_speed at rotation_rate to max_alpha, lift-off when the ground force (eq 24) \
+             vanishes, gear up 3 s after lift-off with the drag blend of eq (26), the four climb \
+             conditions (eqs 31/32), steady climb (eq 33), optional cutback (cutback_altitude, eqs \
+             42-44) and steady turn (turn_altitude, eqs 45-52), ending at max_x, max_altitude or \
+             max_time. Tables lift_drag (alpha_deg, flap_deg, cl, cd), gear_drag (cl, cd_gear), \
+             engine_thrust (power_setting, mach, thrust_n per engine), atmosphere. Rotation below \
+             stall or an unattainable climb angle are errors giving what is attainable. No Table I \
+             in the manual: defaults and ranges are this implementation's.",
+            params: JTO_PARAMS,
+            inputs: JTO_INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         jto_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;

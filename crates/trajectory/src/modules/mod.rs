@@ -49,7 +49,7 @@
 use anopp_core::field;
 use anopp_core::fill::{self, Field};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::Table;
@@ -185,6 +185,25 @@ pub(crate) const DELTA_POWER: ParamSpec = ParamSpec::new(
      source_variables row (0 = every change)",
 )
 .range(0.0, 100.0, Severity::Error);
+
+/// The fields of the update criteria that [`source_update`] reads, for a
+/// module's field list: `N = 3`, or `N = 2` without `delta_power` (SFO,
+/// whose power does not change). Their names are those
+/// `SourceUpdate::validate` reports.
+pub(crate) const fn source_update_fields<T, const N: usize>() -> [Field<T>; N] {
+    let all = [
+        Field::adapter("source_update.delta_mach", DELTA_MACH),
+        Field::adapter("source_update.ambient_relative", AMBIENT_UPDATE),
+        Field::adapter("source_update.delta_power", DELTA_POWER),
+    ];
+    let mut out = [all[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = all[i];
+        i += 1;
+    }
+    out
+}
 
 /// Update criteria from `delta_mach`, `ambient_update` and, for a module
 /// that declares `DELTA_POWER` (`power`), `delta_power` (otherwise the

@@ -49,16 +49,17 @@ use super::*;
 /// | ambient_update | 1 % | 0 … 100 % |
 pub struct Sfo;
 
-pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
+/// SFO's own fields; [`SFO_FIELDS`] adds the source-update criteria.
+const SFO_OWN_FIELDS: &[Field<SfoSegment>] = &[
     Field::adapter(
         "append",
         ParamSpec::new(
             "append",
             ParamKind::Bool,
             ParamDefault::Bool(false),
-            "continue the path of the `previous_path`/`previous_source` tables (APPEND): its final \
-             conditions are this segment's initial conditions",
-        )
+            "continue the path of the `previous_path`/`previous_source` tables (APPEND): its \
+             final conditions are this segment's initial conditions",
+        ),
     ),
     Field::adapter(
         "time_s",
@@ -67,7 +68,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Time),
             ParamDefault::Optional,
             "initial time t_i (default 0; not with append)",
-        )
+        ),
     ),
     Field::adapter(
         "x_m",
@@ -76,7 +77,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Length),
             ParamDefault::Optional,
             "initial longitudinal position x_i (default 0; not with append)",
-        )
+        ),
     ),
     Field::adapter(
         "y_m",
@@ -85,7 +86,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Length),
             ParamDefault::Optional,
             "initial lateral position y_i, positive right (default 0; not with append)",
-        )
+        ),
     ),
     Field::adapter(
         "altitude_m",
@@ -95,7 +96,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "initial height above the runway −z_i (default 0; not with append)",
         )
-        .range(0.0, 20000.0, Severity::Error)
+        .range(0.0, 20000.0, Severity::Error),
     ),
     Field::adapter(
         "speed_m_s",
@@ -105,7 +106,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "initial speed V_i (default 0; not with append)",
         )
-        .range(0.0, 1000.0, Severity::Error)
+        .range(0.0, 1000.0, Severity::Error),
     ),
     Field::adapter(
         "final_x_m",
@@ -114,7 +115,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Length),
             ParamDefault::Optional,
             "final longitudinal position x_f (default: the initial x)",
-        )
+        ),
     ),
     Field::adapter(
         "final_y_m",
@@ -123,7 +124,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Length),
             ParamDefault::Optional,
             "final lateral position y_f (default: the initial y)",
-        )
+        ),
     ),
     Field::adapter(
         "final_speed_m_s",
@@ -133,7 +134,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "final speed V_f (default: the initial speed, constant velocity)",
         )
-        .range(0.0, 1000.0, Severity::Error)
+        .range(0.0, 1000.0, Severity::Error),
     ),
     Field::adapter(
         "final_altitude.altitude_m",
@@ -143,7 +144,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "ZOPT 1: final height above the runway −z_f (default: level flight)",
         )
-        .range(0.0, 20000.0, Severity::Error)
+        .range(0.0, 20000.0, Severity::Error),
     ),
     Field::adapter(
         "final_altitude.climb_angle_deg",
@@ -153,7 +154,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "ZOPT 2: climb angle θ_w, positive climbing; final height by eq (14)",
         )
-        .range(-89.0, 89.0, Severity::Error)
+        .range(-89.0, 89.0, Severity::Error),
     ),
     Field::adapter(
         "final_time_s",
@@ -162,7 +163,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Real(Dim::Time),
             ParamDefault::Optional,
             "hover (V_i = V_f = 0) only: final time t_f",
-        )
+        ),
     ),
     Field::adapter(
         "duration",
@@ -172,7 +173,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "hover (V_i = V_f = 0) only: segment duration, instead of final_time",
         )
-        .range(1e-6, 1e6, Severity::Error)
+        .range(1e-6, 1e6, Severity::Error),
     ),
     field!(
         SfoSegment,
@@ -214,7 +215,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "landing-gear position L_Lg at the start of the segment (default: the previous path's \
              with append, else down)",
-        )
+        ),
     ),
     Field::adapter(
         "gear_reset.time_s",
@@ -224,7 +225,7 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamDefault::Optional,
             "landing-gear reset time t_Lg after the start of the segment",
         )
-        .range(0.0, 1e6, Severity::Error)
+        .range(0.0, 1e6, Severity::Error),
     ),
     Field::adapter(
         "gear_reset_to",
@@ -233,25 +234,13 @@ pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] = &[
             ParamKind::Choice(&["up", "down"]),
             ParamDefault::Optional,
             "gear position after the reset (default: the opposite of the position at the start)",
-        )
+        ),
     ),
-    Field::adapter(
-        "dt_s",
-        DT
-    ),
-    Field::adapter(
-        "runway_altitude_m",
-        RUNWAY_ALTITUDE
-    ),
-    Field::adapter(
-        "source_update.delta_mach",
-        DELTA_MACH
-    ),
-    Field::adapter(
-        "source_update.ambient_relative",
-        AMBIENT_UPDATE
-    ),
+    Field::adapter("dt_s", DT),
+    Field::adapter("runway_altitude_m", RUNWAY_ALTITUDE),
 ];
+pub(crate) const SFO_FIELDS: &[Field<SfoSegment>] =
+    &fill::join::<_, 23>(&[SFO_OWN_FIELDS, &source_update_fields::<_, 2>()]);
 
 const SFO_PARAMS: &[ParamSpec] = &fill::specs::<SfoSegment, 23>(SFO_FIELDS);
 
@@ -367,31 +356,26 @@ impl Sfo {
     }
 }
 
-impl Sfo {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SFO",
-        title: "Steady Flyover Module",
-        section: "2.6",
-        summary: "One straight flight-path segment per entry at constant velocity or uniform acceleration \
-         (eqs 1-19; eqs 13-17 reconstructed): a = (V_f² − V_i²)/2d (eq 6), t = 2d/(V_i + V_f) \
-         (eq 11). Final height by final_altitude (ZOPT 1) or climb_angle (ZOPT 2, eq 14); neither \
-         is level flight. Hover when V_i = V_f = 0 (final_time or duration). append = true \
-         continues the previous path (tables flight_path/source_variables): its final time, \
-         position, altitude, speed and gear are the initial conditions, and the outputs hold the \
-         whole path. Gear reset at gear_reset_time. Mach and ambient from the atmosphere table at \
-         runway_altitude + height. Points at t_i + kΔt and at the segment end; source_variables \
-         rows by ΔM (delta_mach) and ambient_update. No Table I in the manual: defaults and ranges \
-         are this implementation's.",
-        params: SFO_PARAMS,
-        inputs: SFO_INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Sfo {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SFO",
+            title: "Steady Flyover Module",
+            section: "2.6",
+            summary: "One straight flight-path segment per entry at constant velocity or uniform acceleration \
+             (eqs 1-19; eqs 13-17 reconstructed): a = (V_f² − V_i²)/2d (eq 6), t = 2d/(V_i + V_f) \
+             (eq 11). Final height by final_altitude (ZOPT 1) or climb_angle (ZOPT 2, eq 14); neither \
+             is level flight. Hover when V_i = V_f = 0 (final_time or duration). append = true \
+             continues the previous path (tables flight_path/source_variables): its final time, \
+             position, altitude, speed and gear are the initial conditions, and the outputs hold the \
+             whole path. Gear reset at gear_reset_time. Mach and ambient from the atmosphere table at \
+             runway_altitude + height. Points at t_i + kΔt and at the segment end; source_variables \
+             rows by ΔM (delta_mach) and ambient_update. No Table I in the manual: defaults and ranges \
+             are this implementation's.",
+            params: SFO_PARAMS,
+            inputs: SFO_INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         Sfo::check_keys(p)?;

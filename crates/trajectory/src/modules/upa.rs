@@ -58,7 +58,7 @@
 use anopp_core::field;
 use anopp_core::fill::{self, Field};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::Table;
@@ -66,8 +66,8 @@ use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
 use crate::modules::{
-    output_path, read_atmosphere, runway_altitude, source_update, warn_outside_atmosphere,
-    AMBIENT_UPDATE, ATMOSPHERE_IN, DELTA_MACH, DELTA_POWER, OUTPUTS, RUNWAY_ALTITUDE,
+    output_path, read_atmosphere, runway_altitude, source_update, source_update_fields,
+    warn_outside_atmosphere, ATMOSPHERE_IN, OUTPUTS, RUNWAY_ALTITUDE,
 };
 use crate::source::{Recorder, Sample};
 use crate::{
@@ -402,7 +402,8 @@ pub fn user_path(
 /// quantities and parameters.
 pub struct Upa;
 
-pub(crate) const UPA_FIELDS: &[Field<UserPathOptions>] = &[
+/// UPA's own fields; [`UPA_FIELDS`] adds the source-update criteria.
+const UPA_OWN_FIELDS: &[Field<UserPathOptions>] = &[
     field!(
         UserPathOptions,
         power_setting,
@@ -448,10 +449,9 @@ pub(crate) const UPA_FIELDS: &[Field<UserPathOptions>] = &[
         .range(-90.0, 90.0, Severity::Error)
     ),
     field!(UserPathOptions, runway_altitude_m, RUNWAY_ALTITUDE),
-    Field::adapter("source_update.delta_mach", DELTA_MACH),
-    Field::adapter("source_update.ambient_relative", AMBIENT_UPDATE),
-    Field::adapter("source_update.delta_power", DELTA_POWER),
 ];
+pub(crate) const UPA_FIELDS: &[Field<UserPathOptions>] =
+    &fill::join::<_, 8>(&[UPA_OWN_FIELDS, &source_update_fields::<_, 3>()]);
 
 const UPA_PARAMS: &[ParamSpec] = &fill::specs::<UserPathOptions, 8>(UPA_FIELDS);
 
@@ -582,31 +582,26 @@ pub fn user_path_input(t: &Table) -> Result<UserPathInput> {
     Ok(input)
 }
 
-impl Upa {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "UPA",
-        title: "User Path",
-        section: "2.3-2.6",
-        summary: "A user's flight path (input table `path`, default `user_path`, usually LOADed from CSV: \
-         time_s, x_m, altitude_m or z_m; optional y_m, speed_m_s, flight_path_angle_deg, \
-         alpha_deg, body_*_deg, wind_*_deg, power_setting, flap_deg, gear_down) turned into the \
-         flight_path and source_variables tables SFO/JTO/JLD/FLI write. Speed from the positions \
-         (second-order central differences) when absent, flight-path angle from the velocity \
-         direction, heading atan2(ẏ, ẋ), body pitch γ + α and wind pitch −α when the Euler angles \
-         are absent; Mach and ambient from the atmosphere at runway_altitude + height. \
-         power_setting, flap, gear_down and alpha are constants for absent columns. \
-         source_variables rows by the rule of the other modules (configuration change, \
-         delta_power, delta_mach, ambient_update) at the input times. Not an ANOPP module.",
-        params: UPA_PARAMS,
-        inputs: UPA_INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Upa {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "UPA",
+            title: "User Path",
+            section: "2.3-2.6",
+            summary: "A user's flight path (input table `path`, default `user_path`, usually LOADed from CSV: \
+             time_s, x_m, altitude_m or z_m; optional y_m, speed_m_s, flight_path_angle_deg, \
+             alpha_deg, body_*_deg, wind_*_deg, power_setting, flap_deg, gear_down) turned into the \
+             flight_path and source_variables tables SFO/JTO/JLD/FLI write. Speed from the positions \
+             (second-order central differences) when absent, flight-path angle from the velocity \
+             direction, heading atan2(ẏ, ẋ), body pitch γ + α and wind pitch −α when the Euler angles \
+             are absent; Mach and ambient from the atmosphere at runway_altitude + height. \
+             power_setting, flap, gear_down and alpha are constants for absent columns. \
+             source_variables rows by the rule of the other modules (configuration change, \
+             delta_power, delta_mach, ambient_update) at the input times. Not an ANOPP module.",
+            params: UPA_PARAMS,
+            inputs: UPA_INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         upa_options(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
