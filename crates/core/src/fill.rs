@@ -141,27 +141,13 @@ pub const fn specs<T, const N: usize>(fields: &[Field<T>]) -> [ParamSpec; N] {
 /// alike (the trajectory modules' source-update criteria): `N` must be the
 /// sum of the parts' lengths.
 pub const fn join<T, const N: usize>(parts: &[&[Field<T>]]) -> [Field<T>; N] {
-    let mut out = [Field::adapter(
+    let blank = ParamSpec::new(
         "",
-        ParamSpec::new(
-            "",
-            crate::module::ParamKind::Any,
-            ParamDefault::Optional,
-            "",
-        ),
-    ); N];
-    let (mut k, mut p) = (0, 0);
-    while p < parts.len() {
-        let mut i = 0;
-        while i < parts[p].len() {
-            out[k] = parts[p][i];
-            k += 1;
-            i += 1;
-        }
-        p += 1;
-    }
-    assert!(k == N, "fill::join: N is not the sum of the parts' lengths");
-    out
+        crate::module::ParamKind::Any,
+        ParamDefault::Optional,
+        "",
+    );
+    crate::params::concat(parts, Field::adapter("", blank))
 }
 
 /// Fill `into` from validated parameters: every `Real` and `Count` field

@@ -45,10 +45,8 @@ impl TableSlot {
         doc: &'static str,
     ) -> Self {
         TableSlot {
-            role,
-            default_name,
             required: false,
-            doc,
+            ..TableSlot::required(role, default_name, doc)
         }
     }
 }

@@ -121,7 +121,16 @@ impl ParamSpec {
 /// module's keys as well as their own (PRO's and FPT's): `N` must be the
 /// sum of the parts' lengths.
 pub const fn concat_params<const N: usize>(parts: &[&[ParamSpec]]) -> [ParamSpec; N] {
-    let mut out = [ParamSpec::new("", ParamKind::Any, ParamDefault::Optional, ""); N];
+    concat(
+        parts,
+        ParamSpec::new("", ParamKind::Any, ParamDefault::Optional, ""),
+    )
+}
+
+/// Slices joined at compile time (`blank` only fills the array before it
+/// is written); `N` must be the sum of the parts' lengths.
+pub(crate) const fn concat<T: Copy, const N: usize>(parts: &[&[T]], blank: T) -> [T; N] {
+    let mut out = [blank; N];
     let (mut k, mut p) = (0, 0);
     while p < parts.len() {
         let mut i = 0;
@@ -132,10 +141,7 @@ pub const fn concat_params<const N: usize>(parts: &[&[ParamSpec]]) -> [ParamSpec
         }
         p += 1;
     }
-    assert!(
-        k == N,
-        "concat_params: N is not the sum of the parts' lengths"
-    );
+    assert!(k == N, "concat: N is not the sum of the parts' lengths");
     out
 }
 
