@@ -21,19 +21,15 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
+    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::combustion::{combustion_msp_star, CombustorState, Directivity, TransmissionLoss};
 
 /// The GECOR deck module.
 pub struct Gecor;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
+const PARAMS: &[ParamSpec] = &engine_source_params::<12>(&[
     ParamSpec::new(
         "transmission_loss",
         ParamKind::Choice(&["ge", "pw"]),
@@ -60,12 +56,7 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Text("anopp"),
         "combustion directivity Table II with log10 D(170°) = −0.76, as NASA ANOPP computed (default, evidence in the crate docs), or as published (−0.80)",
     ),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -75,12 +66,6 @@ const INPUTS: &[TableSlot] = &[
         "combustor state by time_s: entrance_mass_flow_{star|kg_s}, entrance_total_pressure_{star|pa}, entrance_total_temperature_{star|k}, exit_total_temperature_{star|k} [, turbine_temperature_drop_{star|k}, turbine_impedance_ratio; aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3 without source_variables] (CNP's output)",
     ),
 ];
-
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
 
 /// The quantities run reads (by these entries) from the `core_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
@@ -119,7 +104,7 @@ impl Module for Gecor {
              (tests/sources_jet_core.rs).",
             params: PARAMS,
             inputs: INPUTS,
-            outputs: OUTPUTS,
+            outputs: SOURCE_NOISE_OUT,
         }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
@@ -184,12 +169,11 @@ impl Module for Gecor {
             };
             s.check()
                 .map_err(|e| Error::input(format!("GECOR at {}: {}", amb.at(i), e.0)))?;
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let v = combustion_msp_star(&s, th, &ax.freqs_hz, radius_star, which, &mut outside);
-                spectra.set(i, k, &v, scale);
+                spectra.set(i, k, &v);
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);

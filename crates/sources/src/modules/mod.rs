@@ -31,7 +31,7 @@ pub mod shkjet;
 use anopp_core::bands::{band_range, Band};
 use anopp_core::grid::interp1;
 use anopp_core::module::{
-    Context, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    concat_params, Context, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::source_variables::{AmbientColumns, SourceVariables};
@@ -106,6 +106,30 @@ pub(crate) const NORMALISED: ParamSpec = ParamSpec::new(
     ParamDefault::Bool(false),
     "also write msp_star: ANOPP's ⟨p²⟩* of one engine re (ρ∞c∞²)² at r_s* = r_s/√A_e, for checking against the manual",
 );
+
+/// An engine-state module's parameters (SGLJET, SHKJET, GECOR): the
+/// reference area, engines and source radius, then its `own`, then the
+/// band and angle parameters; `N` is `own.len() + 8`.
+pub(crate) const fn engine_source_params<const N: usize>(own: &[ParamSpec]) -> [ParamSpec; N] {
+    concat_params::<N>(&[
+        &[REFERENCE_AREA, ENGINES, SOURCE_RADIUS],
+        own,
+        &[
+            LOWEST_BAND,
+            HIGHEST_BAND,
+            BAND_FREQUENCIES,
+            THETAS,
+            NORMALISED,
+        ],
+    ])
+}
+
+/// The output of the engine-state modules (see [`SpectraOut::table`]).
+pub(crate) const SOURCE_NOISE_OUT: &[TableSlot] = &[TableSlot::required(
+    "source_noise",
+    "source_noise",
+    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
+)];
 
 /// The band, angle and radius parameters every source module shares.
 pub(crate) struct Axes {
@@ -243,6 +267,9 @@ pub(crate) fn read_state<'a>(
 pub(crate) struct SpectraOut {
     spectra: SourceSpectra,
     star: Option<Vec<f64>>,
+    /// Per source time, what ⟨p²⟩* is multiplied by: the number of
+    /// engines times (ρ∞c∞²)² (Pa²).
+    scale: Vec<f64>,
 }
 
 impl SpectraOut {
@@ -256,11 +283,15 @@ impl SpectraOut {
                 ax.radius_m,
             ),
             star: ax.normalised.then(Vec::new),
+            scale: (0..amb.len())
+                .map(|i| ax.engines * pressure_scale(amb, i).powi(2))
+                .collect(),
         }
     }
 
-    /// Source time `i`, angle `k`: ⟨p²⟩* by band, times `scale` (Pa²).
-    pub fn set(&mut self, i: usize, k: usize, msp_star: &[f64], scale: f64) {
+    /// Source time `i`, angle `k`: ⟨p²⟩* by band.
+    pub fn set(&mut self, i: usize, k: usize, msp_star: &[f64]) {
+        let scale = self.scale[i];
         for (b, x) in msp_star.iter().enumerate() {
             self.spectra.msp_pa2[[i, b, k, 0]] = x * scale;
         }
@@ -268,7 +299,8 @@ impl SpectraOut {
 
     /// After every angle of source time `i`: its `msp_star` in the table's
     /// row order (time, band, θ).
-    pub fn end_time(&mut self, i: usize, scale: f64) {
+    pub fn end_time(&mut self, i: usize) {
+        let scale = self.scale[i];
         if let Some(v) = self.star.as_mut() {
             let (_, bands, thetas, _) = self.spectra.msp_pa2.dim();
             for b in 0..bands {
@@ -325,7 +357,7 @@ fn finite_column(t: &Table, name: &str, positive: bool) -> Result<Vec<f64>> {
 }
 
 /// ρ∞c∞²: the pressure that ⟨p²⟩* is referred to (squared).
-pub(crate) fn pressure_scale(amb: &SourceVariables, i: usize) -> f64 {
+fn pressure_scale(amb: &SourceVariables, i: usize) -> f64 {
     amb.density[i] * amb.sound_speed[i] * amb.sound_speed[i]
 }
 

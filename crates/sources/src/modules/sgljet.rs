@@ -22,19 +22,15 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
+    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::jet_mixing::{JetAtTime, JetState, OutsideTables};
 
 /// The SGLJET deck module.
 pub struct Sgljet;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
+const PARAMS: &[ParamSpec] = &engine_source_params::<9>(&[
     ParamSpec::new(
         "inclination",
         ParamKind::Real(Dim::Angle),
@@ -42,12 +38,7 @@ const PARAMS: &[ParamSpec] = &[
         "jet inclination δ to the engine inlet axis, degrees (−90 … 90), in the convective factor 1 − M∞ cos(θ − δ) (eq 8)",
     )
     .range(-90.0, 90.0, Severity::Error),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -57,12 +48,6 @@ const INPUTS: &[TableSlot] = &[
         "fully expanded jet by time_s: velocity_{star|m_s}, density_{star|kg_m3}, area_fe_{star|m2}, total_temperature_{star|k} [, aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3 without source_variables] (JNP's output)",
     ),
 ];
-
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
 
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
@@ -94,7 +79,7 @@ impl Module for Sgljet {
              against NASA ANOPP's STCA jet spectra (tests/sources_jet_core.rs).",
             params: PARAMS,
             inputs: INPUTS,
-            outputs: OUTPUTS,
+            outputs: SOURCE_NOISE_OUT,
         }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
@@ -123,12 +108,11 @@ impl Module for Sgljet {
             s.check()
                 .map_err(|e| Error::input(format!("SGLJET at {}: {}", amb.at(i), e.0)))?;
             let fstar = ax.freqs_star(amb.sound_speed[i]);
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             let mut at = JetAtTime::new(&s, &fstar, radius_star);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
-                spectra.set(i, k, at.msp_star(th, &mut out), scale);
+                spectra.set(i, k, at.msp_star(th, &mut out));
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);

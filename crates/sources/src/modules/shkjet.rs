@@ -15,19 +15,15 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
+    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::shock_cell::{shock_msp_star, ShockJet, DEFAULT_SHOCK_CELLS};
 
 /// The SHKJET deck module.
 pub struct Shkjet;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
+const PARAMS: &[ParamSpec] = &engine_source_params::<10>(&[
     ParamSpec::new(
         "inclination",
         ParamKind::Real(Dim::Angle),
@@ -42,12 +38,7 @@ const PARAMS: &[ParamSpec] = &[
         "number of shock cells N_s of the interference sum W (eq 6); default 8 as in pyNA (ANOPP's default not seen)",
     )
     .range(1.0, 50.0, Severity::Error),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -57,12 +48,6 @@ const INPUTS: &[TableSlot] = &[
         "fully expanded jet by time_s: mach (M_j), velocity_{star|m_s}, area_fe_{star|m2}, total_temperature_{star|k} [, aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3 without source_variables] (JNP's output)",
     ),
 ];
-
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
 
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
@@ -93,7 +78,7 @@ impl Module for Shkjet {
              and (ρ∞c∞²)². Elsewhere the levels are the −200 dB floor.",
             params: PARAMS,
             inputs: INPUTS,
-            outputs: OUTPUTS,
+            outputs: SOURCE_NOISE_OUT,
         }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
@@ -137,12 +122,11 @@ impl Module for Shkjet {
             };
             supersonic += usize::from(s.jet_mach > 1.0);
             let fstar = ax.freqs_star(amb.sound_speed[i]);
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let p = shock_msp_star(&s, th, &fstar, radius_star, &mut extrapolated);
-                spectra.set(i, k, &p, scale);
+                spectra.set(i, k, &p);
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);
