@@ -214,16 +214,35 @@ pub fn tone_correction(spl24: &[f64; 24], method: ToneMethod) -> ToneCorrection 
     }
 }
 
-fn pick_max(c: &[f64; 24], eligible: impl Fn(usize) -> bool) -> (f64, Option<f64>) {
-    let mut best = 0.0;
-    let mut band = None;
-    for (j, &cj) in c.iter().enumerate() {
-        if eligible(j) && cj > best {
-            best = cj;
-            band = Some(NOY_BANDS_HZ[j]);
+impl ToneCorrection {
+    /// The largest band correction `c` of the bands `eligible` (the
+    /// first on a tie; 0 and no band when none is positive), with the
+    /// tone levels `f` it came from; the method's steps are added by the
+    /// caller.
+    fn largest(
+        method: ToneMethod,
+        f: [Option<f64>; 24],
+        c: [f64; 24],
+        eligible: impl Fn(usize) -> bool,
+    ) -> ToneCorrection {
+        let mut best = 0.0;
+        let mut band = None;
+        for (j, &cj) in c.iter().enumerate() {
+            if eligible(j) && cj > best {
+                best = cj;
+                band = Some(NOY_BANDS_HZ[j]);
+            }
+        }
+        ToneCorrection {
+            correction_db: best,
+            band_hz: band,
+            method,
+            f_db: f,
+            band_correction_db: c,
+            annex16: None,
+            anopp1982: None,
         }
     }
-    (best, band)
 }
 
 fn anopp1982(spl: &[f64; 24], method: ToneMethod) -> ToneCorrection {
@@ -241,18 +260,12 @@ fn anopp1982(spl: &[f64; 24], method: ToneMethod) -> ToneCorrection {
             c[j] = anopp1982_table(NOY_BANDS_HZ[j], spl[j] - b);
         }
     }
-    let (correction_db, band_hz) = pick_max(&c, |_| true);
     ToneCorrection {
-        correction_db,
-        band_hz,
-        method,
-        f_db: f,
-        band_correction_db: c,
-        annex16: None,
         anopp1982: Some(Anopp1982Steps {
             second_difference: dd,
             background_spl: bg,
         }),
+        ..ToneCorrection::largest(method, f, c, |_| true)
     }
 }
 
@@ -323,13 +336,7 @@ fn annex16(spl: &[f64; 24], method: ToneMethod, ignore_below_hz: f64) -> ToneCor
         }
     }
     // Step 10.
-    let (correction_db, band_hz) = pick_max(&c, |j| NOY_BANDS_HZ[j] >= ignore_below_hz);
     ToneCorrection {
-        correction_db,
-        band_hz,
-        method,
-        f_db: f,
-        band_correction_db: c,
         annex16: Some(Annex16Steps {
             slope: s,
             slope_encircled: s_enc,
@@ -339,6 +346,6 @@ fn annex16(spl: &[f64; 24], method: ToneMethod, ignore_below_hz: f64) -> ToneCor
             mean_slope: sbar,
             background_spl: bg,
         }),
-        anopp1982: None,
+        ..ToneCorrection::largest(method, f, c, |j| NOY_BANDS_HZ[j] >= ignore_below_hz)
     }
 }

@@ -226,8 +226,7 @@ pub fn relaxation_frequencies(
                 // eq (5)
                 nitrogen_hz: ps / ts.sqrt()
                     * (9.08 + 340.65 * h * (-6.178 * (ts.powf(-1.0 / 3.0) - 1.0)).exp()),
-                // eq (6)
-                oxygen_hz: ps * (24.0 + 44100.0 * h * (0.05 + h) / (0.391 + h)),
+                oxygen_hz: oxygen_relaxation_hz(ps, h),
             })
         }
         AbsorptionMethod::Iso9613_1 => {
@@ -246,6 +245,12 @@ pub fn relaxation_frequencies(
     }
 }
 
+/// The oxygen relaxation frequency of the manual's eqs (4) and (6), one
+/// formula (`ps` = p/p_r, `h` in percent mole).
+fn oxygen_relaxation_hz(ps: f64, h: f64) -> f64 {
+    ps * (24.0 + 44100.0 * h * (0.05 + h) / (0.391 + h))
+}
+
 /// The manual's dimensional eqs (3) and (4). They differ from eqs (5), (6)
 /// by the rounding of the rewritten constants (about 0.04 % for nitrogen).
 pub fn relaxation_frequencies_dimensional(
@@ -259,7 +264,7 @@ pub fn relaxation_frequencies_dimensional(
     let r = 293.15 / temperature_k;
     Ok(RelaxationFrequencies {
         nitrogen_hz: ps * r.sqrt() * (9.0 + 350.0 * h * (-6.142 * (r.cbrt() - 1.0)).exp()),
-        oxygen_hz: ps * (24.0 + 44100.0 * h * (0.05 + h) / (0.391 + h)),
+        oxygen_hz: oxygen_relaxation_hz(ps, h),
     })
 }
 

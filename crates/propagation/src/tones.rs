@@ -467,6 +467,13 @@ mod tests {
         let b = bands();
         let edge = b[1].edges_hz().1; // 2000 Hz band's upper edge, 2238.7 Hz
         let s = settings(false, false);
+        // The tones received at one point: how many were dropped, the spectrum.
+        let received = |tones: &ToneTable| {
+            let mut spectra = vec![vec![0.0; 3]];
+            let p = [point(5.0, 300.0, 20.0)];
+            let n = add_received_tones(&mut spectra, tones, &b, &p, &atm, None, &s, None).unwrap();
+            (n, spectra.remove(0))
+        };
         for (f, band) in [
             (edge * 0.999, 1),
             (edge * 1.001, 2),
@@ -474,20 +481,9 @@ mod tests {
         ] {
             let tones =
                 ToneTable::from_table(&tone_table([f, f], [120.0, 120.0]), Some("inlet")).unwrap();
-            let mut spectra = vec![vec![0.0; 3]];
-            add_received_tones(
-                &mut spectra,
-                &tones,
-                &b,
-                &[point(5.0, 300.0, 20.0)],
-                &atm,
-                None,
-                &s,
-                None,
-            )
-            .unwrap();
-            for (j, x) in spectra[0].iter().enumerate() {
-                assert_eq!(*x > 0.0, j == band, "{f} Hz: {:?}", spectra[0]);
+            let (_, spectrum) = received(&tones);
+            for (j, x) in spectrum.iter().enumerate() {
+                assert_eq!(*x > 0.0, j == band, "{f} Hz: {spectrum:?}");
             }
         }
         assert_eq!(
@@ -499,20 +495,9 @@ mod tests {
         // Outside the bands: dropped and counted.
         let tones =
             ToneTable::from_table(&tone_table([9000.0, 9000.0], [120.0, 120.0]), None).unwrap();
-        let mut spectra = vec![vec![0.0; 3]];
-        let n = add_received_tones(
-            &mut spectra,
-            &tones,
-            &b,
-            &[point(5.0, 300.0, 20.0)],
-            &atm,
-            None,
-            &s,
-            None,
-        )
-        .unwrap();
+        let (n, spectrum) = received(&tones);
         assert_eq!(n, 1);
-        assert!(spectra[0].iter().all(|x| *x == 0.0));
+        assert!(spectrum.iter().all(|x| *x == 0.0));
     }
 
     /// Between source times the line's frequency and ⟨p²⟩ are linear.
