@@ -19,8 +19,8 @@ use anopp_core::module::{Context, Module, ModuleInfo, ParamSpec, Params, TableSl
 use anopp_core::{Dim, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, REFERENCE_AREA,
-    SOURCE_VARIABLES,
+    at_row, check_state_input, read_state_inputs, Columns, EngineState, Quantity, Referred,
+    REFERENCE_AREA, SOURCE_VARIABLES,
 };
 use crate::cnp::{core_parameters, CoreState};
 
@@ -72,16 +72,11 @@ impl Module for Cnp {
         }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
-        match role {
-            "source_variables" => SourceVariables::read(t, 0.0).map(|_| ()),
-            "core_state" => core_state(&EngineState::new(t)?).map(|_| ()),
-            _ => Ok(()),
-        }
+        check_state_input(role, t, 0.0, "core_state", core_state)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let area = ctx.params.real("reference_area")?;
-        let sv = SourceVariables::read(ctx.input("source_variables")?, 0.0)?;
-        let st = EngineState::new(ctx.input("core_state")?)?;
+        let (sv, st) = read_state_inputs(ctx, 0.0, "core_state")?;
         let [m_in, p_in, t_in, t_out] = core_state(&st)?;
         let mut cols = Columns::new(&[
             ("entrance_mass_flow", Dim::MassFlow),

@@ -24,8 +24,8 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, REFERENCE_AREA,
-    SOURCE_VARIABLES,
+    at_row, check_state_input, read_state_inputs, Columns, EngineState, Quantity, Referred,
+    REFERENCE_AREA, SOURCE_VARIABLES,
 };
 use crate::fnp::{fan_parameters, FanState};
 use crate::referred::referred;
@@ -104,18 +104,13 @@ impl Module for Fnp {
         }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
-        match role {
-            "source_variables" => SourceVariables::read(t, 0.0).map(|_| ()),
-            "fan_state" => fan_state(&EngineState::new(t)?).map(|_| ()),
-            _ => Ok(()),
-        }
+        check_state_input(role, t, 0.0, "fan_state", fan_state)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
         let area = p.real("reference_area")?;
         let diameter = p.real("diameter")?;
-        let sv = SourceVariables::read(ctx.input("source_variables")?, 0.0)?;
-        let st = EngineState::new(ctx.input("fan_state")?)?;
+        let (sv, st) = read_state_inputs(ctx, 0.0, "fan_state")?;
         let (m_in, m_out, speed, rise, t_in, t_out) = fan_state(&st)?;
         let mut cols = Columns::new(&[
             ("entrance_mass_flow", Dim::MassFlow),

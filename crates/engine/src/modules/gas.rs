@@ -19,10 +19,11 @@
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
-use anopp_core::table::{Column, Table};
+use anopp_core::table::Table;
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
+use super::Columns;
 use crate::flow::{flow_constant_gamma_si, flow_variable_gamma_si};
 use crate::thermo::{table_v_t_ratios, GasMixture, FUEL_AIR_RATIO_MAX, T_REF};
 
@@ -94,7 +95,16 @@ impl Module for Gas {
             Some(t) => t.to_vec(),
             None => table_v_t_ratios().iter().map(|x| x * T_REF).collect(),
         };
-        let mut c: [Vec<f64>; 8] = Default::default();
+        let mut c = Columns::new(&[
+            ("fuel_air_ratio", Dim::None),
+            ("humidity", Dim::PercentMole),
+            ("temperature", Dim::Temperature),
+            ("gas_constant_ratio", Dim::None),
+            ("cp_over_r", Dim::None),
+            ("gamma", Dim::None),
+            ("enthalpy_star", Dim::None),
+            ("entropy_function_star", Dim::None),
+        ]);
         for &f in &fs {
             let gas = GasMixture::new(f, h)
                 .map_err(|e| thermo_err(e).context(p.where_("fuel_air_ratio")))?;
@@ -111,24 +121,10 @@ impl Module for Gas {
                     gas.entropy_function_star(x / t_inf, t_inf)
                         .map_err(thermo_err)?,
                 ];
-                for (col, v) in c.iter_mut().zip(row) {
-                    col.push(v);
-                }
+                c.push_row(&row);
             }
         }
-        let [f, hh, t, r, cp, g, en, phi] = c;
-        ctx.output(
-            "gas_properties",
-            Table::new("")
-                .with(Column::real("fuel_air_ratio", Dim::None, f))
-                .with(Column::real("humidity", Dim::PercentMole, hh))
-                .with(Column::real("temperature", Dim::Temperature, t))
-                .with(Column::real("gas_constant_ratio", Dim::None, r))
-                .with(Column::real("cp_over_r", Dim::None, cp))
-                .with(Column::real("gamma", Dim::None, g))
-                .with(Column::real("enthalpy_star", Dim::None, en))
-                .with(Column::real("entropy_function_star", Dim::None, phi)),
-        )
+        ctx.output("gas_properties", c.table())
     }
 }
 
@@ -211,7 +207,14 @@ impl Module for Flo {
         let ([m, pt, tt, a], f) = flow_states(t)?;
         let variable = p.text("method")? == "variable";
         let (gamma, h) = (p.real("gamma")?, p.real("humidity")?);
-        let mut c: [Vec<f64>; 6] = Default::default();
+        let mut c = Columns::new(&[
+            ("mach", Dim::None),
+            ("static_pressure", Dim::Pressure),
+            ("static_temperature", Dim::Temperature),
+            ("velocity", Dim::Velocity),
+            ("density", Dim::Density),
+            ("gamma", Dim::None),
+        ]);
         for r in 0..t.rows() {
             let gas = GasMixture::new(f.map_or(0.0, |f| f[r]), h)
                 .map_err(|e| Error::input(format!("{}: {}: {e}", t.origin, t.row_label(r))))?;
@@ -221,27 +224,15 @@ impl Module for Flo {
                 flow_constant_gamma_si(m[r], pt[r], tt[r], a[r], gamma, gas.gas_constant())
             }
             .map_err(|e| Error::input(format!("{}: {}: {e}", t.origin, t.row_label(r))))?;
-            for (col, v) in c.iter_mut().zip([
+            c.push_row(&[
                 s.mach,
                 s.p_static,
                 s.t_static,
                 s.velocity,
                 s.density,
                 s.gamma_static,
-            ]) {
-                col.push(v);
-            }
+            ]);
         }
-        let [mach, ps, ts, v, rho, g] = c;
-        ctx.output(
-            "flow_variables",
-            Table::new("")
-                .with(Column::real("mach", Dim::None, mach))
-                .with(Column::real("static_pressure", Dim::Pressure, ps))
-                .with(Column::real("static_temperature", Dim::Temperature, ts))
-                .with(Column::real("velocity", Dim::Velocity, v))
-                .with(Column::real("density", Dim::Density, rho))
-                .with(Column::real("gamma", Dim::None, g)),
-        )
+        ctx.output("flow_variables", c.table())
     }
 }

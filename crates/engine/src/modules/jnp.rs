@@ -34,8 +34,8 @@ use anopp_core::{Dim, Result, Table};
 
 use super::tnp::{method, METHODS};
 use super::{
-    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, HUMIDITY, REFERENCE_AREA,
-    SOURCE_VARIABLES,
+    at_row, check_state_input, read_state_inputs, Columns, EngineState, Quantity, Referred,
+    SourceVariables, HUMIDITY, REFERENCE_AREA, SOURCE_VARIABLES,
 };
 use crate::jnp::{
     jet_dual_stream, jet_single_stream, JetConditions, JetParameters, NozzleFlowState,
@@ -189,11 +189,9 @@ impl Module for Jnp {
         }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
-        match role {
-            "source_variables" => SourceVariables::read(t, p.real("humidity")?).map(|_| ()),
-            "jet_state" => streams(&EngineState::new(t)?, p.bool("dual_stream")?).map(|_| ()),
-            _ => Ok(()),
-        }
+        check_state_input(role, t, p.real("humidity")?, "jet_state", |st| {
+            streams(st, p.bool("dual_stream")?)
+        })
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
@@ -201,8 +199,7 @@ impl Module for Jnp {
         let dual = p.bool("dual_stream")?;
         let gm = method(p.text("method")?);
         let plug = p.real("plug_area_star")?;
-        let sv = SourceVariables::read(ctx.input("source_variables")?, p.real("humidity")?)?;
-        let st = EngineState::new(ctx.input("jet_state")?)?;
+        let (sv, st) = read_state_inputs(ctx, p.real("humidity")?, "jet_state")?;
         let (primary, secondary) = streams(&st, dual)?;
         let mut spec: Vec<(String, Dim)> = STREAM_COLUMNS
             .iter()

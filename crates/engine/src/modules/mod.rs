@@ -55,7 +55,7 @@ pub mod gas;
 pub mod jnp;
 pub mod tnp;
 
-use anopp_core::module::{ParamDefault, ParamKind, ParamSpec, Severity, TableSlot};
+use anopp_core::module::{Context, ParamDefault, ParamKind, ParamSpec, Severity, TableSlot};
 use anopp_core::schema;
 use anopp_core::source_variables::AmbientColumns;
 use anopp_core::{Column, Dim, Error, Grid, Result, SourceVariables, Table};
@@ -148,6 +148,35 @@ enum Axes {
     PowerMach,
     Power,
     Time,
+}
+
+/// `check_input` of CNP, FNP, JNP and TNP: `source_variables` as `run`
+/// reads it (with `humidity`), and the state table bound to `state_role`
+/// by the module's own reader `read`.
+pub(crate) fn check_state_input<T>(
+    role: &str,
+    t: &Table,
+    humidity: f64,
+    state_role: &str,
+    read: impl FnOnce(&EngineState) -> Result<T>,
+) -> Result<()> {
+    match role {
+        "source_variables" => SourceVariables::read(t, humidity).map(|_| ()),
+        r if r == state_role => read(&EngineState::new(t)?).map(|_| ()),
+        _ => Ok(()),
+    }
+}
+
+/// The inputs of CNP, FNP, JNP and TNP: the source variables (with
+/// `humidity`) and the state table bound to `state_role`.
+pub(crate) fn read_state_inputs<'a>(
+    ctx: &Context<'a>,
+    humidity: f64,
+    state_role: &str,
+) -> Result<(SourceVariables, EngineState<'a>)> {
+    let sv = SourceVariables::read(ctx.input("source_variables")?, humidity)?;
+    let st = EngineState::new(ctx.input(state_role)?)?;
+    Ok((sv, st))
 }
 
 /// An engine-state table: columns interpolated at the source times.
@@ -385,13 +414,33 @@ impl Columns {
         Ok(())
     }
 
+    /// Append one row of a table that is not by source time (GAS, FLO),
+    /// values in the order of `spec`.
+    pub fn push_row(&mut self, row: &[f64]) {
+        debug_assert_eq!(row.len(), self.spec.len());
+        for (c, &x) in self.data.iter_mut().zip(row) {
+            c.push(x);
+        }
+    }
+
     /// The table: `time_s`, these columns, then the ambient conditions.
     pub fn into_table(self, sv: &SourceVariables) -> Table {
         let mut t = Table::new("").with(Column::real("time", Dim::Time, sv.time.clone()));
+        self.append_to(&mut t);
+        sv.ambient_columns(&mut t);
+        t
+    }
+
+    /// The table of these columns alone (rows by [`Columns::push_row`]).
+    pub fn table(self) -> Table {
+        let mut t = Table::new("");
+        self.append_to(&mut t);
+        t
+    }
+
+    fn append_to(self, t: &mut Table) {
         for ((name, dim), v) in self.spec.into_iter().zip(self.data) {
             t.push(Column::real(&name, dim, v));
         }
-        sv.ambient_columns(&mut t);
-        t
     }
 }

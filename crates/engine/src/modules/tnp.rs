@@ -32,8 +32,8 @@ use anopp_core::module::{
 use anopp_core::{Column, Dim, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, HUMIDITY, REFERENCE_AREA,
-    SOURCE_VARIABLES,
+    at_row, check_state_input, read_state_inputs, Columns, EngineState, Quantity, Referred,
+    HUMIDITY, REFERENCE_AREA, SOURCE_VARIABLES,
 };
 use crate::jnp::GammaMethod;
 use crate::thermo::T_REF;
@@ -118,19 +118,14 @@ impl Module for Tnp {
         }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
-        match role {
-            "source_variables" => SourceVariables::read(t, p.real("humidity")?).map(|_| ()),
-            "turbine_state" => turbine_state(&EngineState::new(t)?).map(|_| ()),
-            _ => Ok(()),
-        }
+        check_state_input(role, t, p.real("humidity")?, "turbine_state", turbine_state)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
         let area = p.real("reference_area")?;
         let diameter = p.real("diameter")?;
         let gm = method(p.text("method")?);
-        let sv = SourceVariables::read(ctx.input("source_variables")?, p.real("humidity")?)?;
-        let st = EngineState::new(ctx.input("turbine_state")?)?;
+        let (sv, st) = read_state_inputs(ctx, p.real("humidity")?, "turbine_state")?;
         let ([m_in, speed, t_in, a_out, fuel, p_out, t_out], m_out) = turbine_state(&st)?;
         let mut cols = Columns::new(&[
             ("fuel_air_ratio", Dim::None),
