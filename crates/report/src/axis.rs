@@ -24,6 +24,23 @@ pub struct Axis {
 }
 
 impl Axis {
+    /// A linear axis from the values `lo, hi` to the pixels `px_lo, px_hi`.
+    pub fn linear((lo, hi): (f64, f64), (px_lo, px_hi): (f64, f64)) -> Axis {
+        Axis {
+            lo,
+            hi,
+            px_lo,
+            px_hi,
+            scale: Scale::Linear,
+        }
+    }
+    /// A log10 axis, as [`Axis::linear`].
+    pub fn log10(values: (f64, f64), pixels: (f64, f64)) -> Axis {
+        Axis {
+            scale: Scale::Log10,
+            ..Axis::linear(values, pixels)
+        }
+    }
     /// Pixel position of the data value `v`:
     /// `px_lo + (f(v) − f(lo)) / (f(hi) − f(lo)) · (px_hi − px_lo)` with
     /// `f` the identity (linear) or `log10` (log). Values outside `[lo, hi]`
@@ -141,37 +158,19 @@ mod tests {
 
     #[test]
     fn linear_map_endpoints_and_midpoint() {
-        let a = Axis {
-            lo: 0.0,
-            hi: 10.0,
-            px_lo: 100.0,
-            px_hi: 300.0,
-            scale: Scale::Linear,
-        };
+        let a = Axis::linear((0.0, 10.0), (100.0, 300.0));
         assert_eq!(a.map(0.0), 100.0);
         assert_eq!(a.map(10.0), 300.0);
         assert_eq!(a.map(5.0), 200.0);
         // Vertical axis: px_lo below px_hi in value, above in SVG y.
-        let v = Axis {
-            lo: 60.0,
-            hi: 100.0,
-            px_lo: 400.0,
-            px_hi: 50.0,
-            scale: Scale::Linear,
-        };
+        let v = Axis::linear((60.0, 100.0), (400.0, 50.0));
         assert_eq!(v.map(100.0), 50.0);
         assert_eq!(v.map(80.0), 225.0);
     }
 
     #[test]
     fn log_map() {
-        let a = Axis {
-            lo: 10.0,
-            hi: 1000.0,
-            px_lo: 0.0,
-            px_hi: 200.0,
-            scale: Scale::Log10,
-        };
+        let a = Axis::log10((10.0, 1000.0), (0.0, 200.0));
         assert!((a.map(100.0) - 100.0).abs() < 1e-12);
         assert_eq!(a.map(-1.0), 0.0);
     }

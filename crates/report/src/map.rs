@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use anopp_core::csvio::format_number;
 use anopp_core::{Column, Dim, Table};
 
-use crate::axis::{coord, decimals_for, fixed, nice_range, nice_step, ticks, Axis, Scale};
+use crate::axis::{coord, decimals_for, fixed, nice_range, nice_step, ticks, Axis};
 use crate::contour::{Contour, GridField};
 use crate::render::escape;
 
@@ -252,20 +252,8 @@ pub fn map_axes(field: &GridField) -> (Axis, Axis) {
     let s = if s.is_finite() && s > 0.0 { s } else { 1.0 };
     let (pw, ph) = (s * (x1 - x0), s * (y1 - y0));
     (
-        Axis {
-            lo: x0,
-            hi: x1,
-            px_lo: MAP_LEFT,
-            px_hi: MAP_LEFT + pw,
-            scale: Scale::Linear,
-        },
-        Axis {
-            lo: y0,
-            hi: y1,
-            px_lo: MAP_TOP + ph,
-            px_hi: MAP_TOP,
-            scale: Scale::Linear,
-        },
+        Axis::linear((x0, x1), (MAP_LEFT, MAP_LEFT + pw)),
+        Axis::linear((y0, y1), (MAP_TOP + ph, MAP_TOP)),
     )
 }
 

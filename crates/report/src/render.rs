@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use anopp_core::bands::Band;
 use anopp_core::csvio::format_number;
 
-use crate::axis::{coord, decimals_for, fixed, nice_range, ticks, Axis, Scale};
+use crate::axis::{coord, decimals_for, fixed, nice_range, ticks, Axis};
 use crate::data::{ObserverData, Spectrum};
 
 /// Width of every SVG, pixels.
@@ -85,20 +85,8 @@ fn time_axes_with_steps(d: &ObserverData) -> ((Axis, Axis), (f64, f64)) {
     let (l0, l1, lstep) = nice_range(lmin, lmax + 3.0, 5.0, 6);
     (
         (
-            Axis {
-                lo: t0,
-                hi: t1,
-                px_lo: PLOT_LEFT,
-                px_hi: PLOT_RIGHT,
-                scale: Scale::Linear,
-            },
-            Axis {
-                lo: l0,
-                hi: l1,
-                px_lo: TIME_BOTTOM,
-                px_hi: TIME_TOP,
-                scale: Scale::Linear,
-            },
+            Axis::linear((t0, t1), (PLOT_LEFT, PLOT_RIGHT)),
+            Axis::linear((l0, l1), (TIME_BOTTOM, TIME_TOP)),
         ),
         (tstep, lstep),
     )
@@ -127,20 +115,8 @@ fn spectrum_axes_of(sp: &Spectrum) -> Option<((Axis, Axis), f64)> {
     }
     Some((
         (
-            Axis {
-                lo: f0,
-                hi: f1,
-                px_lo: PLOT_LEFT,
-                px_hi: PLOT_RIGHT,
-                scale: Scale::Log10,
-            },
-            Axis {
-                lo: l0,
-                hi: l1,
-                px_lo: SPEC_BOTTOM,
-                px_hi: SPEC_TOP,
-                scale: Scale::Linear,
-            },
+            Axis::log10((f0, f1), (PLOT_LEFT, PLOT_RIGHT)),
+            Axis::linear((l0, l1), (SPEC_BOTTOM, SPEC_TOP)),
         ),
         step,
     ))
@@ -195,6 +171,18 @@ fn polyline(out: &mut String, id: &str, xs: &[f64], ys: &[f64], x: &Axis, y: &Ax
             coord(y.map(ys[0]))
         );
     }
+}
+
+/// The frame of a panel from `top` to `bottom`, across the plot's width.
+fn frame(out: &mut String, top: f64, bottom: f64) {
+    let _ = writeln!(
+        out,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
+        coord(PLOT_LEFT),
+        coord(top),
+        coord(PLOT_RIGHT - PLOT_LEFT),
+        coord(bottom - top)
+    );
 }
 
 fn text(out: &mut String, x: f64, y: f64, anchor: &str, extra: &str, content: &str) {
@@ -385,14 +373,7 @@ fn time_panel(o: &mut String, d: &ObserverData) {
         ),
     );
     // Frame.
-    let _ = writeln!(
-        o,
-        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-        coord(PLOT_LEFT),
-        coord(TIME_TOP),
-        coord(PLOT_RIGHT - PLOT_LEFT),
-        coord(TIME_BOTTOM - TIME_TOP)
-    );
+    frame(o, TIME_TOP, TIME_BOTTOM);
     // Series: dBA and PNL beneath PNLT.
     if !h.la_dba.is_empty() {
         polyline(
@@ -661,14 +642,7 @@ fn spectrum_panel(o: &mut String, d: &ObserverData, sp: Option<&Spectrum>) {
         }
     }
     // Frame and titles.
-    let _ = writeln!(
-        o,
-        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-        coord(PLOT_LEFT),
-        coord(SPEC_TOP),
-        coord(PLOT_RIGHT - PLOT_LEFT),
-        coord(SPEC_BOTTOM - SPEC_TOP)
-    );
+    frame(o, SPEC_TOP, SPEC_BOTTOM);
     text(
         o,
         mid,
