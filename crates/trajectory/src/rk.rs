@@ -70,6 +70,26 @@ fn controlled_step<F: FnMut(f64, &State) -> State>(
     }
 }
 
+/// The first error the rate function of a step met (rates must return a
+/// state, so JTO's and FLI's keep it here and give zero rates), returned
+/// once the step is done.
+#[derive(Default)]
+pub(crate) struct RateError(std::cell::RefCell<Option<crate::TrajectoryError>>);
+
+impl RateError {
+    /// Keep `e` unless an earlier error is kept.
+    pub fn set(&self, e: crate::TrajectoryError) {
+        let mut c = self.0.borrow_mut();
+        if c.is_none() {
+            *c = Some(e);
+        }
+    }
+    /// The kept error, if any, as an `Err` (and no longer kept).
+    pub fn check(&self) -> Result<(), crate::TrajectoryError> {
+        self.0.borrow_mut().take().map_or(Ok(()), Err)
+    }
+}
+
 /// Step-size limits and tolerance of an integration (JTO's and FLI's
 /// `min_step_s`, `max_step_s`, `tolerance`).
 #[derive(Debug, Clone, Copy)]

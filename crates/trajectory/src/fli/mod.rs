@@ -96,9 +96,7 @@
 //! time. Control values are linear between control times, so the rows at the
 //! control times represent them exactly under linear interpolation.
 
-use std::cell::RefCell;
-
-use crate::rk::{advance, locate_event, rk4, State, StepControl};
+use crate::rk::{advance, locate_event, rk4, RateError, State, StepControl};
 use crate::tables::{GearDragTable, Grid2, Table1};
 use crate::{
     ambient_at, check_declared, check_nonneg, check_path_finite, make_point, Ambient, AmbientState,
@@ -333,14 +331,8 @@ pub fn flight_dynamics(
 
     let limits = FinalLimits::from(p, &y);
 
-    let err_cell: RefCell<Option<TrajectoryError>> = RefCell::new(None);
-    let set_err = |e: TrajectoryError| {
-        let mut c = err_cell.borrow_mut();
-        if c.is_none() {
-            *c = Some(e);
-        }
-    };
-    let take_err = || err_cell.borrow_mut().take();
+    let rate_error = RateError::default();
+    let set_err = |e: TrajectoryError| rate_error.set(e);
 
     let mut points: Vec<FlightPoint> = Vec::new();
     let mut history: Vec<FliState> = Vec::new();
@@ -440,9 +432,7 @@ pub fn flight_dynamics(
             }
         };
         let (st, next) = advance(&mut f, t, &y, h_try, h_step, control);
-        if let Some(e) = take_err() {
-            return Err(e);
-        }
+        rate_error.check()?;
         h_step = next;
         let mut h_used = st.h;
         let mut y1 = st.y;
@@ -474,9 +464,7 @@ pub fn flight_dynamics(
                 h_used = best_h;
                 y1 = rk4(&mut f, t, &y, h_used);
             }
-            if let Some(e) = take_err() {
-                return Err(e);
-            }
+            rate_error.check()?;
             let tol = 1e-12 * h_used.max(1e-9);
             fired = hits
                 .iter()

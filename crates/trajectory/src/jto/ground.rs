@@ -3,12 +3,10 @@
 //! conditions 1–3 (eqs 31/32), integrated by eqs (17)–(20) with step
 //! control; stage changes located by bisection of the step.
 
-use std::cell::RefCell;
-
 use anopp_core::constants::DEG;
 
 use super::model::{Model, Phase};
-use crate::rk::{advance, locate_event, rk4, State, StepControl};
+use crate::rk::{advance, locate_event, rk4, RateError, State, StepControl};
 use crate::source::{Recorder, Sample};
 use crate::{make_point, AmbientState, FlightPoint, TrajectoryError};
 
@@ -182,14 +180,8 @@ impl<'a> Flight<'a> {
         let p = model.p;
         let h0 = p.initial_altitude_m;
         let alpha_max = p.max_alpha_deg * DEG;
-        let err_cell: RefCell<Option<TrajectoryError>> = RefCell::new(None);
-        let set_err = |e: TrajectoryError| {
-            let mut c = err_cell.borrow_mut();
-            if c.is_none() {
-                *c = Some(e);
-            }
-        };
-        let take_err = || err_cell.borrow_mut().take();
+        let rate_error = RateError::default();
+        let set_err = |e: TrajectoryError| rate_error.set(e);
 
         let (mut t, mut y) = (self.t, self.y);
         let mut phase = Phase::Ground;
@@ -219,9 +211,7 @@ impl<'a> Flight<'a> {
                 Phase::Climb1 => {
                     let f = stage_rates(model, &set_err, phase, 0.0, y[4], t_climb);
                     let d = f(t, &y);
-                    if let Some(e) = take_err() {
-                        return Err(e);
-                    }
+                    rate_error.check()?;
                     climb1_alpha_rate(model, d[0], y[4], &mut rotation_done)
                 }
                 _ => 0.0,
@@ -230,9 +220,7 @@ impl<'a> Flight<'a> {
             if matches!(phase, Phase::Climb2 | Phase::Climb3) {
                 let f = stage_rates(model, &set_err, phase, 0.0, y[4], t_climb);
                 let d = f(t, &y);
-                if let Some(e) = take_err() {
-                    return Err(e);
-                }
+                rate_error.check()?;
                 let stuck = if phase == Phase::Climb2 {
                     d[1] <= 1e-7
                 } else {
@@ -254,9 +242,7 @@ impl<'a> Flight<'a> {
             let h_try = h_step.min(hlim);
             let mut f = stage_rates(model, &set_err, phase, rate, y[4], t_climb);
             let (st, next) = advance(&mut f, t, &y, h_try, h_step, control);
-            if let Some(e) = take_err() {
-                return Err(e);
-            }
+            rate_error.check()?;
             h_step = next;
             let mut h_used = st.h;
             let mut y1 = st.y;
@@ -286,9 +272,7 @@ impl<'a> Flight<'a> {
                     h_used = best_h;
                     y1 = rk4(&mut f, t, &y, h_used);
                 }
-                if let Some(e) = take_err() {
-                    return Err(e);
-                }
+                rate_error.check()?;
                 fired = Some(best_i);
             }
             algebraic_alpha(model, &mut y1, t + h_used, phase, t_climb)?;
