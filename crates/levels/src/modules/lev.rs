@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
@@ -269,29 +269,24 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         .with(Column::real("tone_band", Dim::Frequency, tb)))
 }
 
-impl Lev {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "LEV",
-        title: "Noise Levels Module",
-        section: "6.1",
-        summary: "OASPL (eq 1), A- and D-weighted levels (Tables I-II, bands 50 Hz-12.5 kHz), PNL from the noy \
-         formula as corrected in NOTES over the 24 bands 50 Hz-10 kHz (eqs 5-7), and PNLT with the \
-         ICAO Annex 16 tone correction (default) or the manual's 1982 second-difference method (eqs \
-         8-14, Table IV). Input spectra may come from PRO or from measured data LOADed from CSV; \
-         several tables are summed on energy first. Tones are corrected in the band that holds them \
-         (PRO's `tones` input puts a source's narrow-band tones in the band of their received \
-         frequency). Spectra with a `component` column (PRO `component`, \
-         SUM) keep their components apart: levels per observer, component and time.",
-        params: LEV_PARAMS,
-        inputs: LEV_INPUTS,
-        outputs: LEV_OUTPUTS,
-    };
-}
-
 impl Module for Lev {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "LEV",
+            title: "Noise Levels Module",
+            section: "6.1",
+            summary: "OASPL (eq 1), A- and D-weighted levels (Tables I-II, bands 50 Hz-12.5 kHz), PNL from the noy \
+             formula as corrected in NOTES over the 24 bands 50 Hz-10 kHz (eqs 5-7), and PNLT with the \
+             ICAO Annex 16 tone correction (default) or the manual's 1982 second-difference method (eqs \
+             8-14, Table IV). Input spectra may come from PRO or from measured data LOADed from CSV; \
+             several tables are summed on energy first. Tones are corrected in the band that holds them \
+             (PRO's `tones` input puts a source's narrow-band tones in the band of their received \
+             frequency). Spectra with a `component` column (PRO `component`, \
+             SUM) keep their components apart: levels per observer, component and time.",
+            params: LEV_PARAMS,
+            inputs: LEV_INPUTS,
+            outputs: LEV_OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         tone_method(p)?;

@@ -31,7 +31,9 @@
 use anopp_core::schema;
 use std::collections::BTreeMap;
 
-use anopp_core::module::{Context, Module, ParamDefault, ParamKind, ParamSpec, Params, TableSlot};
+use anopp_core::module::{
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, TableSlot,
+};
 use anopp_core::table::{Column, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
@@ -199,26 +201,21 @@ impl Rows {
     }
 }
 
-impl Sum {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SUM",
-        title: "Component Summation (anopp)",
-        section: "(anopp)",
-        summary: "Adds the received spectra of an aircraft's noise components (PRO runs with `component`, or tables \
-         named after their component) at each observer: on the union of the components' reception times, \
-         each component's mean-square pressure per band (linear in p² between its times, nothing outside its \
-         record, with a warning), summed on energy. Writes the components and the `total` in one table with a \
-         `component` column for LEV and EFF (levels and EPNL per observer and component).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Sum {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SUM",
+            title: "Component Summation (anopp)",
+            section: "(anopp)",
+            summary: "Adds the received spectra of an aircraft's noise components (PRO runs with `component`, or tables \
+             named after their component) at each observer: on the union of the components' reception times, \
+             each component's mean-square pressure per band (linear in p² between its times, nothing outside its \
+             record, with a warning), summed on energy. Writes the components and the `total` in one table with a \
+             `component` column for LEV and EFF (levels and EPNL per observer and component).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         total_name(p)?;

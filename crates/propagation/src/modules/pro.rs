@@ -6,7 +6,7 @@
 
 use anopp_core::constants::P_REF;
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema::{self, real_column};
 use anopp_core::table::{Column, Table};
@@ -214,27 +214,6 @@ const PRO_OWN_PARAMS: [ParamSpec; PRO_PARAMS.len() + 2] = anopp_core::module::co
     ],
 ]);
 
-impl Pro {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "PRO",
-        title: "Propagation Module",
-        section: "5.1",
-        summary: "Carries source noise tables (mean-square pressure at radius r_s against source time, band, θ, φ; \
-         several tables summed) to each observer: interpolation at the emission time and angles of GEO's \
-         geometry, spherical spreading and impedance change (eq 2), subband split (eqs 5-12), atmospheric \
-         absorption from the ABS table averaged between source and observer height (eqs 13-14), ground \
-         effects of Chien-Soroka (eqs 15-21, direct or from the GRA table), recombination (eq 22). \
-         With `component` the output names the noise component (a `component` column) for SUM, LEV, EFF. \
-         With `tones` (FAN's `fan_tones`) each narrow-band tone is propagated at its own frequency \
-         (spreading, absorption and ground effect at f; no further Doppler shift: FAN's frequencies \
-         are those heard at θ) and added to the received band that contains it (n = ⌊10 lg f + ½⌋).",
-        params: &PRO_OWN_PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The numeric columns PRO reads from GEO's geometry table.
 const GEOMETRY_COLUMNS: [&str; 7] = [
     schema::TIME_S,
@@ -247,8 +226,24 @@ const GEOMETRY_COLUMNS: [&str; 7] = [
 ];
 
 impl Module for Pro {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "PRO",
+            title: "Propagation Module",
+            section: "5.1",
+            summary: "Carries source noise tables (mean-square pressure at radius r_s against source time, band, θ, φ; \
+             several tables summed) to each observer: interpolation at the emission time and angles of GEO's \
+             geometry, spherical spreading and impedance change (eq 2), subband split (eqs 5-12), atmospheric \
+             absorption from the ABS table averaged between source and observer height (eqs 13-14), ground \
+             effects of Chien-Soroka (eqs 15-21, direct or from the GRA table), recombination (eq 22). \
+             With `component` the output names the noise component (a `component` column) for SUM, LEV, EFF. \
+             With `tones` (FAN's `fan_tones`) each narrow-band tone is propagated at its own frequency \
+             (spreading, absorption and ground effect at f; no further Doppler shift: FAN's frequencies \
+             are those heard at θ) and added to the received band that contains it (n = ⌊10 lg f + ½⌋).",
+            params: &PRO_OWN_PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
         pro_settings(p, None)?;

@@ -1,7 +1,7 @@
 //! SUP as a deck module (manual 5.2): the `source` and `suppression`
 //! tables through `crate::sup::suppress` into `suppressed_noise`.
 
-use anopp_core::module::{Context, Module, TableSlot};
+use anopp_core::module::{Context, Module, ModuleInfo, TableSlot};
 use anopp_core::schema;
 use anopp_core::table::Table;
 use anopp_core::Result;
@@ -29,24 +29,19 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "the source table with its levels suppressed, in the same form",
 )];
 
-impl Sup {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SUP",
-        title: "General Suppression Module",
-        section: "5.2",
-        summary: "Multiplies every element of a source noise table by a suppression factor S(f, θ, φ) = \
-         <p²>_s/<p²> (eq 1), given linear (`factor`) or in dB (`suppression_db`), interpolated in θ and \
-         φ (and source time, when the suppression table has source_time_s) and matched by band; the output has the input's form (SPL in dB or mean-square pressure).",
-        params: &[],
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 impl Module for Sup {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SUP",
+            title: "General Suppression Module",
+            section: "5.2",
+            summary: "Multiplies every element of a source noise table by a suppression factor S(f, θ, φ) = \
+             <p²>_s/<p²> (eq 1), given linear (`factor`) or in dB (`suppression_db`), interpolated in θ and \
+             φ (and source time, when the suppression table has source_time_s) and matched by band; the output has the input's form (SPL in dB or mean-square pressure).",
+            params: &[],
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &anopp_core::Params) -> Result<()> {
         match role {
