@@ -30,6 +30,15 @@ use crate::thermo::{table_v_t_ratios, GasMixture, FUEL_AIR_RATIO_MAX, T_REF};
 pub struct Gas;
 pub struct Flo;
 
+/// The humidity of GAS's and FLO's gas mixture.
+const MIXTURE_HUMIDITY: ParamSpec = ParamSpec::new(
+    "humidity",
+    ParamKind::Real(Dim::PercentMole),
+    ParamDefault::Real(0.0),
+    "absolute humidity h_a",
+)
+.range(0.0, 10.0, Severity::Error);
+
 const GAS_PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
         "fuel_air_ratio",
@@ -38,13 +47,7 @@ const GAS_PARAMS: &[ParamSpec] = &[
         "fuel-to-air ratios f (default [0])",
     )
     .range(0.0, FUEL_AIR_RATIO_MAX, Severity::Error),
-    ParamSpec::new(
-        "humidity",
-        ParamKind::Real(Dim::PercentMole),
-        ParamDefault::Real(0.0),
-        "absolute humidity h_a",
-    )
-    .range(0.0, 10.0, Severity::Error),
+    MIXTURE_HUMIDITY,
     ParamSpec::new(
         "ambient_temperature",
         ParamKind::Real(Dim::Temperature),
@@ -142,13 +145,7 @@ const FLO_PARAMS: &[ParamSpec] = &[
         "γ for the constant-γ method",
     )
     .range(1.0001, 1.7, Severity::Error),
-    ParamSpec::new(
-        "humidity",
-        ParamKind::Real(Dim::PercentMole),
-        ParamDefault::Real(0.0),
-        "absolute humidity h_a",
-    )
-    .range(0.0, 10.0, Severity::Error),
+    MIXTURE_HUMIDITY,
 ];
 const FLO_INPUTS: &[TableSlot] = &[TableSlot::required(
     "states",
