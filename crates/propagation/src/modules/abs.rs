@@ -149,7 +149,6 @@ pub fn absorption_table(
     components: bool,
 ) -> Result<Table> {
     let n_alt = atm.altitude_m.len();
-    let mut cols: [Vec<f64>; 9] = Default::default();
     let mut per_band_local: Vec<Vec<f64>> = Vec::with_capacity(bands.len());
     let mut comps: Vec<Vec<[f64; 4]>> = Vec::with_capacity(bands.len());
     for b in bands {
@@ -186,40 +185,73 @@ pub fn absorption_table(
             path_average(&atm.altitude_m, l).map_err(|e| Error::run(format!("ABS average: {e}")))
         })
         .collect::<Result<_>>()?;
-    for j in 0..n_alt {
-        for (k, b) in bands.iter().enumerate() {
-            cols[0].push(atm.altitude_m[j]);
-            cols[1].push(b.nominal_hz);
-            cols[2].push(b.centre_hz);
-            cols[3].push(averages[k][j]);
-            cols[4].push(per_band_local[k][j]);
-            for (i, v) in comps[k][j].iter().enumerate() {
-                cols[5 + i].push(*v);
-            }
+    let mut t = rows_by_altitude(
+        "",
+        &atm.altitude_m,
+        bands,
+        |k, j| averages[k][j],
+        |k, j| per_band_local[k][j],
+    );
+    if components {
+        let component = |i: usize| -> Vec<f64> {
+            (0..n_alt)
+                .flat_map(|j| comps.iter().map(move |c| c[j][i]))
+                .collect()
+        };
+        let names = [
+            "alpha_classical",
+            "alpha_rotational",
+            "alpha_oxygen",
+            "alpha_nitrogen",
+        ];
+        for (i, name) in names.into_iter().enumerate() {
+            t.push(Column::real(name, Dim::AbsorptionRate, component(i)));
         }
     }
-    let [alt, band, freq, avg, local, c0, c1, c2, c3] = cols;
-    let mut t = Table::new("")
-        .with(real_column(schema::ALTITUDE_M, Dim::Length, alt))
-        .with(real_column(schema::BAND_HZ, Dim::Frequency, band))
-        .with(real_column(schema::FREQUENCY_HZ, Dim::Frequency, freq))
+    Ok(t)
+}
+
+/// The absorption table's rows, by altitude then band: `altitude_m,
+/// band_hz, frequency_hz` and the path-average and local coefficients of
+/// band `k` at altitude `j`.
+fn rows_by_altitude(
+    origin: &str,
+    alt: &[f64],
+    bands: &[Band],
+    average: impl Fn(usize, usize) -> f64,
+    local: impl Fn(usize, usize) -> f64,
+) -> Table {
+    let cells = |f: &dyn Fn(usize, usize) -> f64| -> Vec<f64> {
+        (0..alt.len())
+            .flat_map(|j| (0..bands.len()).map(move |k| f(k, j)))
+            .collect()
+    };
+    Table::new(origin)
+        .with(real_column(
+            schema::ALTITUDE_M,
+            Dim::Length,
+            cells(&|_, j| alt[j]),
+        ))
+        .with(real_column(
+            schema::BAND_HZ,
+            Dim::Frequency,
+            cells(&|k, _| bands[k].nominal_hz),
+        ))
+        .with(real_column(
+            schema::FREQUENCY_HZ,
+            Dim::Frequency,
+            cells(&|k, _| bands[k].centre_hz),
+        ))
         .with(real_column(
             schema::ALPHA_DB_PER_M,
             Dim::AbsorptionRate,
-            avg,
+            cells(&average),
         ))
         .with(real_column(
             schema::ALPHA_LOCAL_DB_PER_M,
             Dim::AbsorptionRate,
-            local,
-        ));
-    if components {
-        t.push(Column::real("alpha_classical", Dim::AbsorptionRate, c0));
-        t.push(Column::real("alpha_rotational", Dim::AbsorptionRate, c1));
-        t.push(Column::real("alpha_oxygen", Dim::AbsorptionRate, c2));
-        t.push(Column::real("alpha_nitrogen", Dim::AbsorptionRate, c3));
-    }
-    Ok(t)
+            cells(&local),
+        ))
 }
 
 /// Read a user absorption table in ANOPP's wide layout (see module docs).
@@ -284,11 +316,6 @@ pub fn user_absorption_table(
             "{origin}: altitudes must increase strictly down the first column"
         )));
     }
-    let mut t_alt = Vec::new();
-    let mut t_band = Vec::new();
-    let mut t_freq = Vec::new();
-    let mut t_avg = Vec::new();
-    let mut t_loc = Vec::new();
     let per_band: Vec<(Band, Vec<f64>)> = bands
         .iter()
         .map(|(i, b)| Ok((*b, col(*i)?[first..].to_vec())))
@@ -325,29 +352,14 @@ pub fn user_absorption_table(
                 .collect()
         })
         .collect();
-    for j in 0..alt.len() {
-        for (k, (b, v)) in per_band.iter().enumerate() {
-            t_alt.push(alt[j]);
-            t_band.push(b.nominal_hz);
-            t_freq.push(b.centre_hz);
-            t_avg.push(v[j]);
-            t_loc.push(locals[k][j]);
-        }
-    }
-    Ok(Table::new(origin)
-        .with(real_column(schema::ALTITUDE_M, Dim::Length, t_alt))
-        .with(real_column(schema::BAND_HZ, Dim::Frequency, t_band))
-        .with(real_column(schema::FREQUENCY_HZ, Dim::Frequency, t_freq))
-        .with(real_column(
-            schema::ALPHA_DB_PER_M,
-            Dim::AbsorptionRate,
-            t_avg,
-        ))
-        .with(real_column(
-            schema::ALPHA_LOCAL_DB_PER_M,
-            Dim::AbsorptionRate,
-            t_loc,
-        )))
+    let bands: Vec<Band> = per_band.iter().map(|(b, _)| *b).collect();
+    Ok(rows_by_altitude(
+        &origin,
+        &alt,
+        &bands,
+        |k, j| per_band[k].1[j],
+        |k, j| locals[k][j],
+    ))
 }
 
 impl Module for Abs {
