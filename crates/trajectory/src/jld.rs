@@ -149,30 +149,28 @@ impl JldInputs {
     /// [`crate::modules::jld`]), and the relations between them.
     pub fn validate(&self) -> Result<(), TrajectoryError> {
         if self.segments.is_empty() {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "segments",
-                reason: "at least one segment is needed".into(),
-            });
+            return Err(TrajectoryError::invalid(
+                "segments",
+                "at least one segment is needed",
+            ));
         }
         check_declared(crate::modules::jld::JLD_FIELDS, self)?;
         let mut prev = f64::INFINITY;
         for s in &self.segments {
             if s.start_altitude_m >= prev || s.start_altitude_m <= self.threshold_altitude_m {
-                return Err(TrajectoryError::InvalidParameter {
-                    name: "segments.start_altitude_m",
-                    reason:
-                        "segment start heights must decrease and stay above threshold_altitude_m"
-                            .into(),
-                });
+                return Err(TrajectoryError::invalid(
+                    "segments.start_altitude_m",
+                    "segment start heights must decrease and stay above threshold_altitude_m",
+                ));
             }
             prev = s.start_altitude_m;
         }
         let v_td = self.segments[self.segments.len() - 1].speed_m_s;
         if self.final_speed_m_s >= v_td {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "final_speed_m_s",
-                reason: format!("must be below the touchdown speed {v_td} m/s"),
-            });
+            return Err(TrajectoryError::invalid(
+                "final_speed_m_s",
+                format!("must be below the touchdown speed {v_td} m/s"),
+            ));
         }
         self.source_update.validate()
     }
@@ -401,10 +399,10 @@ fn fly_approach(
         points.push(airborne_sample(tt, forced, rec)?);
         k += 1;
         if k > 10_000_000 {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "dt_s",
-                reason: "more than 1e7 output steps".into(),
-            });
+            return Err(TrajectoryError::invalid(
+                "dt_s",
+                "more than 1e7 output steps",
+            ));
         }
     }
     while ev_i < events.len() {

@@ -138,13 +138,13 @@ impl Trajectory {
         const EPS: f64 = 1e-9;
         if let (Some(last), Some(first)) = (self.points.last(), other.points.first()) {
             if first.time_s < last.time_s - EPS {
-                return Err(TrajectoryError::InvalidParameter {
-                    name: "append",
-                    reason: format!(
+                return Err(TrajectoryError::invalid(
+                    "append",
+                    format!(
                         "appended path starts at t = {} s, before the end of the existing path (t = {} s)",
                         first.time_s, last.time_s
                     ),
-                });
+                ));
             }
             if (first.time_s - last.time_s).abs() <= EPS {
                 self.points.pop();
@@ -281,6 +281,16 @@ pub enum TrajectoryError {
     NonFinite(String),
 }
 
+impl TrajectoryError {
+    /// [`TrajectoryError::InvalidParameter`] of the field `name`.
+    pub fn invalid(name: &'static str, reason: impl Into<String>) -> Self {
+        TrajectoryError::InvalidParameter {
+            name,
+            reason: reason.into(),
+        }
+    }
+}
+
 /// A settings struct against the ranges its deck declaration states
 /// (`anopp_core::fill::check`), for callers that build it in code.
 pub(crate) fn check_declared<T>(
@@ -295,20 +305,20 @@ pub(crate) fn check_finite(name: &'static str, v: f64) -> Result<(), TrajectoryE
     if v.is_finite() {
         Ok(())
     } else {
-        Err(TrajectoryError::InvalidParameter {
+        Err(TrajectoryError::invalid(
             name,
-            reason: format!("must be finite, got {v}"),
-        })
+            format!("must be finite, got {v}"),
+        ))
     }
 }
 
 pub(crate) fn check_nonneg(name: &'static str, v: f64) -> Result<(), TrajectoryError> {
     check_finite(name, v)?;
     if v < 0.0 {
-        return Err(TrajectoryError::InvalidParameter {
+        return Err(TrajectoryError::invalid(
             name,
-            reason: format!("must be >= 0, got {v}"),
-        });
+            format!("must be >= 0, got {v}"),
+        ));
     }
     Ok(())
 }
@@ -316,10 +326,10 @@ pub(crate) fn check_nonneg(name: &'static str, v: f64) -> Result<(), TrajectoryE
 pub(crate) fn check_pos(name: &'static str, v: f64) -> Result<(), TrajectoryError> {
     check_finite(name, v)?;
     if v <= 0.0 {
-        return Err(TrajectoryError::InvalidParameter {
+        return Err(TrajectoryError::invalid(
             name,
-            reason: format!("must be > 0, got {v}"),
-        });
+            format!("must be > 0, got {v}"),
+        ));
     }
     Ok(())
 }
@@ -332,10 +342,10 @@ pub(crate) fn check_range(
 ) -> Result<(), TrajectoryError> {
     check_finite(name, v)?;
     if v < lo || v > hi {
-        return Err(TrajectoryError::InvalidParameter {
+        return Err(TrajectoryError::invalid(
             name,
-            reason: format!("must be in [{lo}, {hi}], got {v}"),
-        });
+            format!("must be in [{lo}, {hi}], got {v}"),
+        ));
     }
     Ok(())
 }

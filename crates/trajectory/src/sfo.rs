@@ -260,12 +260,12 @@ pub fn fly_segment(
             // eq (14), reconstructed
             let h = initial.altitude_m + horiz * climb_angle_deg.to_radians().tan();
             if h < 0.0 {
-                return Err(TrajectoryError::InvalidParameter {
-                    name: "final_altitude.climb_angle_deg",
-                    reason: format!(
+                return Err(TrajectoryError::invalid(
+                    "final_altitude.climb_angle_deg",
+                    format!(
                         "descent at {climb_angle_deg} deg over {horiz} m goes below the runway (final height {h} m)"
                     ),
-                });
+                ));
             }
             h
         }
@@ -284,31 +284,30 @@ pub fn fly_segment(
     let hover = vi == 0.0 && vf == 0.0;
     let (duration, accel) = if hover {
         if d > 0.0 {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "final_speed_m_s",
-                reason: format!(
+            return Err(TrajectoryError::invalid(
+                "final_speed_m_s",
+                format!(
                     "initial and final speeds are zero (hover) but the segment moves the aircraft by {d} m"
                 ),
-            });
+            ));
         }
         let t = segment.final_time_s - initial.time_s;
         if t <= 0.0 {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "final_time_s",
-                reason: format!(
+            return Err(TrajectoryError::invalid(
+                "final_time_s",
+                format!(
                     "hover segment needs a final time after the initial time {} s, got {} s",
                     initial.time_s, segment.final_time_s
                 ),
-            });
+            ));
         }
         (t, 0.0)
     } else {
         if d == 0.0 {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "final_x_m",
-                reason: "segment has zero length but non-zero speed; use V_i = V_f = 0 for hover"
-                    .into(),
-            });
+            return Err(TrajectoryError::invalid(
+                "final_x_m",
+                "segment has zero length but non-zero speed; use V_i = V_f = 0 for hover",
+            ));
         }
         (2.0 * d / (vi + vf), (vf * vf - vi * vi) / (2.0 * d))
     };
@@ -316,13 +315,13 @@ pub fn fly_segment(
     let gear0 = segment.gear_down_initial.unwrap_or(initial.gear_down);
     if let Some(g) = segment.gear_reset {
         if g.time_s > duration * (1.0 + 1e-12) {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "gear_reset.time_s",
-                reason: format!(
+            return Err(TrajectoryError::invalid(
+                "gear_reset.time_s",
+                format!(
                     "reset time {} s is after the end of the segment ({} s long)",
                     g.time_s, duration
                 ),
-            });
+            ));
         }
     }
     let gear_at = |tau: f64| match segment.gear_reset {
@@ -341,13 +340,13 @@ pub fn fly_segment(
     // Sample times τ: kΔt, plus the exact end.
     let n_full = (duration / dt + 1e-9).floor();
     if !(n_full <= anopp_core::limits::MAX_ROWS as f64) {
-        return Err(TrajectoryError::InvalidParameter {
-            name: "dt_s",
-            reason: format!(
+        return Err(TrajectoryError::invalid(
+            "dt_s",
+            format!(
                 "segment of {duration} s needs more than {} steps of {dt} s (anopp_core::limits)",
                 anopp_core::limits::MAX_ROWS
             ),
-        });
+        ));
     }
     let n_full = n_full as u64;
     let mut taus: Vec<f64> = (0..=n_full).map(|k| k as f64 * dt).collect();
@@ -448,10 +447,10 @@ pub fn fly_segments(
     options: &SfoOptions,
 ) -> Result<Trajectory, TrajectoryError> {
     if segments.is_empty() {
-        return Err(TrajectoryError::InvalidParameter {
-            name: "segments",
-            reason: "at least one segment is needed".into(),
-        });
+        return Err(TrajectoryError::invalid(
+            "segments",
+            "at least one segment is needed",
+        ));
     }
     let mut state = *initial;
     let mut path = Trajectory::default();

@@ -213,9 +213,8 @@ impl FliInputs {
     /// and the relations between them.
     pub fn validate(&self) -> Result<(), TrajectoryError> {
         check_declared(crate::modules::fli::FLI_FIELDS, self)?;
-        let invalid = |name: &'static str, reason: String| {
-            Err(TrajectoryError::InvalidParameter { name, reason })
-        };
+        let invalid =
+            |name: &'static str, reason: String| Err(TrajectoryError::invalid(name, reason));
         if self.final_time_s <= self.initial_time_s {
             return invalid(
                 "final_time_s",

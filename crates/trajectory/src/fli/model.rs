@@ -212,10 +212,10 @@ impl Model<'_> {
             }
         }
         if !ground && y[0] <= 0.0 {
-            return Err(TrajectoryError::InvalidParameter {
-                name: "initial_speed_m_s",
-                reason: "must be > 0 when the aircraft starts in the air".into(),
-            });
+            return Err(TrajectoryError::invalid(
+                "initial_speed_m_s",
+                "must be > 0 when the aircraft starts in the air",
+            ));
         }
         Ok((y, ground))
     }

@@ -20,14 +20,14 @@ impl Model<'_> {
             ("max_alpha_deg", p.max_alpha_deg),
         ] {
             if a * DEG < a_lo - 1e-12 || a * DEG > a_hi + 1e-12 {
-                return Err(TrajectoryError::InvalidParameter {
+                return Err(TrajectoryError::invalid(
                     name,
-                    reason: format!(
+                    format!(
                         "{a} deg is outside the aero table's alpha range [{}, {}] deg",
                         a_lo / DEG,
                         a_hi / DEG
                     ),
-                });
+                ));
             }
         }
         Ok(())

@@ -232,9 +232,8 @@ impl JtoInputs {
     /// between them.
     pub fn validate(&self) -> Result<(), TrajectoryError> {
         check_declared(crate::modules::jto::JTO_FIELDS, self)?;
-        let invalid = |name: &'static str, reason: String| {
-            Err(TrajectoryError::InvalidParameter { name, reason })
-        };
+        let invalid =
+            |name: &'static str, reason: String| Err(TrajectoryError::invalid(name, reason));
         if self.max_time_s <= self.initial_time_s {
             return invalid("max_time_s", "must exceed initial_time_s".into());
         }
