@@ -98,8 +98,8 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "delta_v",
             ParamKind::Real(Dim::Velocity),
             ParamDefault::Real(30.0),
-            "ΔV: a source_variables row whenever the speed has changed by this much since the last \
-             row (Table I)",
+            "ΔV: a source_variables row whenever the speed has changed by this much since \
+             the last row (Table I)",
         )
         .range(0.01, 1000.0, Severity::Error)
     ),
@@ -252,7 +252,8 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "initial_altitude",
             ParamKind::Real(Dim::Length),
             ParamDefault::Real(0.0),
-            "initial height above the runway h_1 (0 with initial_flight_path_angle <= 0: on the runway)",
+            "initial height above the runway h_1 (0 with initial_flight_path_angle <= 0: on the \
+             runway)",
         )
         .range(0.0, 20000.0, Severity::Error)
     ),
@@ -321,26 +322,10 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
         ),
         |s: &FliInputs| s.gear_retraction_time_s,
     ),
-    field!(
-        FliInputs,
-        dt_s,
-        crate::modules::DT
-    ),
-    field!(
-        FliInputs,
-        tolerance,
-        crate::modules::TOLERANCE
-    ),
-    field!(
-        FliInputs,
-        min_step_s,
-        crate::modules::MIN_STEP
-    ),
-    field!(
-        FliInputs,
-        max_step_s,
-        crate::modules::MAX_STEP
-    ),
+    field!(FliInputs, dt_s, crate::modules::DT),
+    field!(FliInputs, tolerance, crate::modules::TOLERANCE),
+    field!(FliInputs, min_step_s, crate::modules::MIN_STEP),
+    field!(FliInputs, max_step_s, crate::modules::MAX_STEP),
     Field::adapter(
         "ambient_relative",
         ParamSpec::new(
@@ -350,7 +335,7 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "relative change of density, sound speed, viscosity or humidity that starts a new \
              source_variables row (0 = every change)",
         )
-        .range(0.0, 100.0, Severity::Error)
+        .range(0.0, 100.0, Severity::Error),
     ),
 ];
 
