@@ -145,17 +145,7 @@ const JLD_OWN_FIELDS: &[Field<JldInputs>] = &[
         )
         .range(1.0, 1e8, Severity::Error)
     ),
-    field!(
-        JldInputs,
-        wing_area_m2,
-        ParamSpec::new(
-            "wing_area",
-            ParamKind::Real(Dim::Area),
-            ParamDefault::Required,
-            "wing reference area A_w",
-        )
-        .range(0.01, 10000.0, Severity::Error)
-    ),
+    field!(JldInputs, wing_area_m2, WING_AREA),
     field!(
         JldInputs,
         n_engines,

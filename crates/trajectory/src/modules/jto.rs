@@ -43,17 +43,7 @@ const JTO_OWN_FIELDS: &[Field<JtoInputs>] = &[
         )
         .range(1.0, 1e8, Severity::Error)
     ),
-    field!(
-        JtoInputs,
-        wing_area_m2,
-        ParamSpec::new(
-            "wing_area",
-            ParamKind::Real(Dim::Area),
-            ParamDefault::Required,
-            "wing reference area A_w",
-        )
-        .range(0.01, 10000.0, Severity::Error)
-    ),
+    field!(JtoInputs, wing_area_m2, WING_AREA),
     field!(
         JtoInputs,
         n_engines,

@@ -132,6 +132,14 @@ pub(crate) const RUNWAY_ALTITUDE: ParamSpec = ParamSpec::new(
      ground level, its first row)",
 )
 .range(-500.0, 10000.0, Severity::Warn);
+/// The wing area of JTO and JLD (FLI's has a default).
+pub(crate) const WING_AREA: ParamSpec = ParamSpec::new(
+    "wing_area",
+    ParamKind::Real(Dim::Area),
+    ParamDefault::Required,
+    "wing reference area A_w",
+)
+.range(0.01, 10000.0, Severity::Error);
 pub(crate) const DT: ParamSpec = ParamSpec::new(
     "dt",
     ParamKind::Real(Dim::Time),
