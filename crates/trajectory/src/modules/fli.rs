@@ -513,8 +513,7 @@ impl Module for Fli {
         }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
-        fli_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
-        Ok(Vec::new())
+        crate::modules::check_inputs(p, fli_inputs)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;

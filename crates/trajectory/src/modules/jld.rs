@@ -274,8 +274,7 @@ impl Module for Jld {
         }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
-        jld_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
-        Ok(Vec::new())
+        check_inputs(p, jld_inputs)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;

@@ -359,8 +359,7 @@ impl Module for Jto {
         }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
-        jto_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
-        Ok(Vec::new())
+        check_inputs(p, jto_inputs)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;

@@ -234,6 +234,17 @@ pub(crate) fn read_atmosphere(ctx: &Context) -> Result<Atmosphere> {
     Atmosphere::from_table(t).map_err(|e| e.context(format!("{}: input `atmosphere`", ctx.label)))
 }
 
+/// `check` of JTO, JLD, FLI and UPA: their inputs built as `run` builds
+/// them, at the given runway altitude or 0 (the atmosphere, whose ground
+/// level is the default, is not read at check time).
+pub(crate) fn check_inputs<T>(
+    p: &Params,
+    inputs: fn(&Params, f64) -> Result<T>,
+) -> Result<Vec<String>> {
+    inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
+    Ok(Vec::new())
+}
+
 pub(crate) fn runway_altitude(p: &Params, atm: &Atmosphere) -> Result<f64> {
     Ok(p.opt_real("runway_altitude")?
         .unwrap_or_else(|| atm.ground_altitude_m()))

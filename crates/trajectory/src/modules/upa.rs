@@ -66,8 +66,8 @@ use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
 use crate::modules::{
-    output_path, read_atmosphere, runway_altitude, source_update, source_update_fields,
-    warn_outside_atmosphere, ATMOSPHERE_IN, OUTPUTS, RUNWAY_ALTITUDE,
+    check_inputs, output_path, read_atmosphere, runway_altitude, source_update,
+    source_update_fields, warn_outside_atmosphere, ATMOSPHERE_IN, OUTPUTS, RUNWAY_ALTITUDE,
 };
 use crate::source::{Recorder, Sample};
 use crate::{
@@ -604,8 +604,7 @@ impl Module for Upa {
         }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
-        upa_options(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
-        Ok(Vec::new())
+        check_inputs(p, upa_options)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
