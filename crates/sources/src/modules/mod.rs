@@ -107,6 +107,27 @@ pub(crate) const NORMALISED: ParamSpec = ParamSpec::new(
     "also write msp_star: ANOPP's ⟨p²⟩* of one engine re (ρ∞c∞²)² at r_s* = r_s/√A_e, for checking against the manual",
 );
 
+/// The jet inclination δ of SGLJET and SHKJET; `doc` names the factor it
+/// enters.
+pub(crate) const fn jet_inclination(doc: &'static str) -> ParamSpec {
+    ParamSpec::new(
+        "inclination",
+        ParamKind::Real(Dim::Angle),
+        ParamDefault::Real(0.0),
+        doc,
+    )
+    .range(-90.0, 90.0, Severity::Error)
+}
+
+/// The fully expanded jet area and total temperature, as SGLJET and
+/// SHKJET read them from JNP's output.
+pub(crate) const JET_AREA: Quantity = ("area_fe", Dim::Area, Reference::Area);
+pub(crate) const JET_TOTAL_TEMPERATURE: Quantity = (
+    "total_temperature",
+    Dim::Temperature,
+    Reference::Temperature,
+);
+
 /// An engine-state module's parameters (SGLJET, SHKJET, GECOR): the
 /// reference area, engines and source radius, then its `own`, then the
 /// band and angle parameters; `N` is `own.len() + 8`.

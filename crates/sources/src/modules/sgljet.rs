@@ -16,14 +16,12 @@
 //! of the public record (code and pages corpora) found no ANOPP deck or
 //! listing that confirms it.
 
-use anopp_core::module::{
-    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
-};
+use anopp_core::module::{Context, Module, ModuleInfo, ParamSpec, Params, TableSlot};
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
-    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
+    check_source_input, engine_source_params, jet_inclination, read_state, Axes, Quantity,
+    Reference, SpectraOut, JET_AREA, JET_TOTAL_TEMPERATURE, SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::jet_mixing::{JetAtTime, JetState, OutsideTables};
 
@@ -31,13 +29,9 @@ use crate::jet_mixing::{JetAtTime, JetState, OutsideTables};
 pub struct Sgljet;
 
 const PARAMS: &[ParamSpec] = &engine_source_params::<9>(&[
-    ParamSpec::new(
-        "inclination",
-        ParamKind::Real(Dim::Angle),
-        ParamDefault::Real(0.0),
+    jet_inclination(
         "jet inclination δ to the engine inlet axis, degrees (−90 … 90), in the convective factor 1 − M∞ cos(θ − δ) (eq 8)",
-    )
-    .range(-90.0, 90.0, Severity::Error),
+    ),
 ]);
 
 const INPUTS: &[TableSlot] = &[
@@ -54,12 +48,8 @@ const INPUTS: &[TableSlot] = &[
 const JET_QUANTITIES: [Quantity; 4] = [
     ("velocity", Dim::Velocity, Reference::SoundSpeed),
     ("density", Dim::Density, Reference::Density),
-    ("area_fe", Dim::Area, Reference::Area),
-    (
-        "total_temperature",
-        Dim::Temperature,
-        Reference::Temperature,
-    ),
+    JET_AREA,
+    JET_TOTAL_TEMPERATURE,
 ];
 
 impl Module for Sgljet {

@@ -15,8 +15,8 @@ use anopp_core::module::{
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
-    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
+    check_source_input, engine_source_params, jet_inclination, read_state, Axes, Quantity,
+    Reference, SpectraOut, JET_AREA, JET_TOTAL_TEMPERATURE, SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::shock_cell::{shock_msp_star, ShockJet, DEFAULT_SHOCK_CELLS};
 
@@ -24,13 +24,9 @@ use crate::shock_cell::{shock_msp_star, ShockJet, DEFAULT_SHOCK_CELLS};
 pub struct Shkjet;
 
 const PARAMS: &[ParamSpec] = &engine_source_params::<10>(&[
-    ParamSpec::new(
-        "inclination",
-        ParamKind::Real(Dim::Angle),
-        ParamDefault::Real(0.0),
+    jet_inclination(
         "jet inclination δ to the engine inlet axis, degrees (−90 … 90), in the convective factor (1 − M∞ cos(θ − δ))⁻⁴ (eq 1)",
-    )
-    .range(-90.0, 90.0, Severity::Error),
+    ),
     ParamSpec::new(
         "shock_cells",
         ParamKind::Int,
@@ -54,12 +50,8 @@ const INPUTS: &[TableSlot] = &[
 const JET_QUANTITIES: [Quantity; 4] = [
     ("mach", Dim::None, Reference::One),
     ("velocity", Dim::Velocity, Reference::SoundSpeed),
-    ("area_fe", Dim::Area, Reference::Area),
-    (
-        "total_temperature",
-        Dim::Temperature,
-        Reference::Temperature,
-    ),
+    JET_AREA,
+    JET_TOTAL_TEMPERATURE,
 ];
 
 impl Module for Shkjet {
