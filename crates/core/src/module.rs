@@ -45,10 +45,8 @@ impl TableSlot {
         doc: &'static str,
     ) -> Self {
         TableSlot {
-            role,
-            default_name,
             required: false,
-            doc,
+            ..TableSlot::required(role, default_name, doc)
         }
     }
 }
@@ -251,7 +249,8 @@ pub fn run_standalone(
 }
 
 /// Everything `anopp check`, `anopp run` and `anopp explain` know about a
-/// module before it runs, declared once per module as a `const INFO`.
+/// module before it runs, declared once per module as the constant that
+/// [`Module::info`] returns.
 #[derive(Debug, Clone, Copy)]
 pub struct ModuleInfo {
     /// Three-letter ANOPP code, the deck's module name.
@@ -268,8 +267,8 @@ pub struct ModuleInfo {
 
 /// An ANOPP functional module.
 pub trait Module: Sync + Send {
-    /// The module's declaration; the accessors below read it and are not
-    /// meant to be overridden.
+    /// The module's declaration, a constant (`&ModuleInfo { code: …, … }`);
+    /// the accessors below read it and are not meant to be overridden.
     fn info(&self) -> &'static ModuleInfo;
     fn code(&self) -> &'static str {
         self.info().code

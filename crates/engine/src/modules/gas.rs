@@ -17,17 +17,27 @@
 //! error naming the row, never a supersonic or wrong root.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
-use anopp_core::table::{Column, Table};
+use anopp_core::table::Table;
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
+use super::Columns;
 use crate::flow::{flow_constant_gamma_si, flow_variable_gamma_si};
 use crate::thermo::{table_v_t_ratios, GasMixture, FUEL_AIR_RATIO_MAX, T_REF};
 
 pub struct Gas;
 pub struct Flo;
+
+/// The humidity of GAS's and FLO's gas mixture.
+const MIXTURE_HUMIDITY: ParamSpec = ParamSpec::new(
+    "humidity",
+    ParamKind::Real(Dim::PercentMole),
+    ParamDefault::Real(0.0),
+    "absolute humidity h_a",
+)
+.range(0.0, 10.0, Severity::Error);
 
 const GAS_PARAMS: &[ParamSpec] = &[
     ParamSpec::new(
@@ -37,13 +47,7 @@ const GAS_PARAMS: &[ParamSpec] = &[
         "fuel-to-air ratios f (default [0])",
     )
     .range(0.0, FUEL_AIR_RATIO_MAX, Severity::Error),
-    ParamSpec::new(
-        "humidity",
-        ParamKind::Real(Dim::PercentMole),
-        ParamDefault::Real(0.0),
-        "absolute humidity h_a",
-    )
-    .range(0.0, 10.0, Severity::Error),
+    MIXTURE_HUMIDITY,
     ParamSpec::new(
         "ambient_temperature",
         ParamKind::Real(Dim::Temperature),
@@ -70,23 +74,18 @@ fn thermo_err(e: crate::ThermoError) -> Error {
     Error::input(e.to_string())
 }
 
-impl Gas {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GAS",
-        title: "Gas Properties (thermodynamic utility)",
-        section: "7.1",
-        summary: "Gas-properties table of manual 7.1 for fuel-air mixtures: R*/R_air (eqs 1-5) and, against \
-         temperature, c_p/R, γ, h* (eq 11) and φ* (eq 16) from Table V as corrected in NOTES.",
-        params: GAS_PARAMS,
-        inputs: &[],
-        outputs: GAS_OUTPUTS,
-    };
-}
-
 impl Module for Gas {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GAS",
+            title: "Gas Properties (thermodynamic utility)",
+            section: "7.1",
+            summary: "Gas-properties table of manual 7.1 for fuel-air mixtures: R*/R_air (eqs 1-5) and, against \
+             temperature, c_p/R, γ, h* (eq 11) and φ* (eq 16) from Table V as corrected in NOTES.",
+            params: GAS_PARAMS,
+            inputs: &[],
+            outputs: GAS_OUTPUTS,
+        }
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
@@ -99,7 +98,16 @@ impl Module for Gas {
             Some(t) => t.to_vec(),
             None => table_v_t_ratios().iter().map(|x| x * T_REF).collect(),
         };
-        let mut c: [Vec<f64>; 8] = Default::default();
+        let mut c = Columns::new(&[
+            ("fuel_air_ratio", Dim::None),
+            ("humidity", Dim::PercentMole),
+            ("temperature", Dim::Temperature),
+            ("gas_constant_ratio", Dim::None),
+            ("cp_over_r", Dim::None),
+            ("gamma", Dim::None),
+            ("enthalpy_star", Dim::None),
+            ("entropy_function_star", Dim::None),
+        ]);
         for &f in &fs {
             let gas = GasMixture::new(f, h)
                 .map_err(|e| thermo_err(e).context(p.where_("fuel_air_ratio")))?;
@@ -116,24 +124,10 @@ impl Module for Gas {
                     gas.entropy_function_star(x / t_inf, t_inf)
                         .map_err(thermo_err)?,
                 ];
-                for (col, v) in c.iter_mut().zip(row) {
-                    col.push(v);
-                }
+                c.push_row(&row);
             }
         }
-        let [f, hh, t, r, cp, g, en, phi] = c;
-        ctx.output(
-            "gas_properties",
-            Table::new("")
-                .with(Column::real("fuel_air_ratio", Dim::None, f))
-                .with(Column::real("humidity", Dim::PercentMole, hh))
-                .with(Column::real("temperature", Dim::Temperature, t))
-                .with(Column::real("gas_constant_ratio", Dim::None, r))
-                .with(Column::real("cp_over_r", Dim::None, cp))
-                .with(Column::real("gamma", Dim::None, g))
-                .with(Column::real("enthalpy_star", Dim::None, en))
-                .with(Column::real("entropy_function_star", Dim::None, phi)),
-        )
+        ctx.output("gas_properties", c.table())
     }
 }
 
@@ -151,13 +145,7 @@ const FLO_PARAMS: &[ParamSpec] = &[
         "γ for the constant-γ method",
     )
     .range(1.0001, 1.7, Severity::Error),
-    ParamSpec::new(
-        "humidity",
-        ParamKind::Real(Dim::PercentMole),
-        ParamDefault::Real(0.0),
-        "absolute humidity h_a",
-    )
-    .range(0.0, 10.0, Severity::Error),
+    MIXTURE_HUMIDITY,
 ];
 const FLO_INPUTS: &[TableSlot] = &[TableSlot::required(
     "states",
@@ -169,21 +157,6 @@ const FLO_OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "flow_variables",
     "mach, static_pressure_pa, static_temperature_k, velocity_m_s, density_kg_m3, gamma",
 )];
-
-impl Flo {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FLO",
-        title: "Flow Variables (thermodynamic utility)",
-        section: "7.1",
-        summary: "From mass flow, total pressure and total temperature through an area: Mach number, static \
-         pressure and temperature, velocity and density, with constant γ (eqs 18-22) or variable γ \
-         (eqs 23-31); subsonic root by bracketing, an error past the choking mass flow of eq (18).",
-        params: FLO_PARAMS,
-        inputs: FLO_INPUTS,
-        outputs: FLO_OUTPUTS,
-    };
-}
 
 /// FLO's state columns: mass flow, total pressure and temperature, area,
 /// and the optional fuel-air ratio (run and check).
@@ -206,8 +179,18 @@ fn flow_states(t: &Table) -> Result<([&[f64]; 4], Option<&[f64]>)> {
 }
 
 impl Module for Flo {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FLO",
+            title: "Flow Variables (thermodynamic utility)",
+            section: "7.1",
+            summary: "From mass flow, total pressure and total temperature through an area: Mach number, static \
+             pressure and temperature, velocity and density, with constant γ (eqs 18-22) or variable γ \
+             (eqs 23-31); subsonic root by bracketing, an error past the choking mass flow of eq (18).",
+            params: FLO_PARAMS,
+            inputs: FLO_INPUTS,
+            outputs: FLO_OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, _p: &Params) -> Result<()> {
         match role {
@@ -221,7 +204,14 @@ impl Module for Flo {
         let ([m, pt, tt, a], f) = flow_states(t)?;
         let variable = p.text("method")? == "variable";
         let (gamma, h) = (p.real("gamma")?, p.real("humidity")?);
-        let mut c: [Vec<f64>; 6] = Default::default();
+        let mut c = Columns::new(&[
+            ("mach", Dim::None),
+            ("static_pressure", Dim::Pressure),
+            ("static_temperature", Dim::Temperature),
+            ("velocity", Dim::Velocity),
+            ("density", Dim::Density),
+            ("gamma", Dim::None),
+        ]);
         for r in 0..t.rows() {
             let gas = GasMixture::new(f.map_or(0.0, |f| f[r]), h)
                 .map_err(|e| Error::input(format!("{}: {}: {e}", t.origin, t.row_label(r))))?;
@@ -231,27 +221,15 @@ impl Module for Flo {
                 flow_constant_gamma_si(m[r], pt[r], tt[r], a[r], gamma, gas.gas_constant())
             }
             .map_err(|e| Error::input(format!("{}: {}: {e}", t.origin, t.row_label(r))))?;
-            for (col, v) in c.iter_mut().zip([
+            c.push_row(&[
                 s.mach,
                 s.p_static,
                 s.t_static,
                 s.velocity,
                 s.density,
                 s.gamma_static,
-            ]) {
-                col.push(v);
-            }
+            ]);
         }
-        let [mach, ps, ts, v, rho, g] = c;
-        ctx.output(
-            "flow_variables",
-            Table::new("")
-                .with(Column::real("mach", Dim::None, mach))
-                .with(Column::real("static_pressure", Dim::Pressure, ps))
-                .with(Column::real("static_temperature", Dim::Temperature, ts))
-                .with(Column::real("velocity", Dim::Velocity, v))
-                .with(Column::real("density", Dim::Density, rho))
-                .with(Column::real("gamma", Dim::None, g)),
-        )
+        ctx.output("flow_variables", c.table())
     }
 }

@@ -27,13 +27,13 @@
 //! the source time; temperatures must lie in the gas table's 100 … 2000 K.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Column, Dim, Result, Table};
 
 use super::{
-    at_row, Columns, EngineState, Quantity, Referred, SourceVariables, HUMIDITY, REFERENCE_AREA,
-    SOURCE_VARIABLES,
+    at_row, check_state_input, read_state_inputs, Columns, EngineState, Quantity, Referred,
+    HUMIDITY, REFERENCE_AREA, SOURCE_VARIABLES,
 };
 use crate::jnp::GammaMethod;
 use crate::thermo::T_REF;
@@ -85,24 +85,6 @@ pub(crate) fn method(name: &str) -> GammaMethod {
     }
 }
 
-impl Tnp {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "TNP",
-        title: "Turbine Noise Parameters Module",
-        section: "4.3",
-        summary: "Turbine parameters at each source time: the turbine entrance/exit state (a table by power \
-         setting and flight Mach number) is interpolated bilinearly at the source variables' \
-         (π, M_inf); mass flow and rotational speed are referred (eqs 1-2, ÷√1.4); the exit \
-         static temperature follows from the exit flow function with constant specific heats \
-         (eqs 3-4) or variable specific heats (eqs 5-6, gas properties of 7.1 for the fuel-to-air \
-         ratio and humidity). Choked exit flow is an error.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities TNP reads from its turbine-state table (run and
 /// check): the required ones, and the optional exit mass flow.
 fn turbine_state(st: &EngineState) -> Result<([Quantity; 7], Option<Quantity>)> {
@@ -119,23 +101,31 @@ fn turbine_state(st: &EngineState) -> Result<([Quantity; 7], Option<Quantity>)> 
 }
 
 impl Module for Tnp {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "TNP",
+            title: "Turbine Noise Parameters Module",
+            section: "4.3",
+            summary: "Turbine parameters at each source time: the turbine entrance/exit state (a table by power \
+             setting and flight Mach number) is interpolated bilinearly at the source variables' \
+             (π, M_inf); mass flow and rotational speed are referred (eqs 1-2, ÷√1.4); the exit \
+             static temperature follows from the exit flow function with constant specific heats \
+             (eqs 3-4) or variable specific heats (eqs 5-6, gas properties of 7.1 for the fuel-to-air \
+             ratio and humidity). Choked exit flow is an error.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: OUTPUTS,
+        }
     }
     fn check_input(&self, role: &str, t: &Table, p: &Params) -> Result<()> {
-        match role {
-            "source_variables" => SourceVariables::read(t, p.real("humidity")?).map(|_| ()),
-            "turbine_state" => turbine_state(&EngineState::new(t)?).map(|_| ()),
-            _ => Ok(()),
-        }
+        check_state_input(role, t, p.real("humidity")?, "turbine_state", turbine_state)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;
         let area = p.real("reference_area")?;
         let diameter = p.real("diameter")?;
         let gm = method(p.text("method")?);
-        let sv = SourceVariables::read(ctx.input("source_variables")?, p.real("humidity")?)?;
-        let st = EngineState::new(ctx.input("turbine_state")?)?;
+        let (sv, st) = read_state_inputs(ctx, p.real("humidity")?, "turbine_state")?;
         let ([m_in, speed, t_in, a_out, fuel, p_out, t_out], m_out) = turbine_state(&st)?;
         let mut cols = Columns::new(&[
             ("fuel_air_ratio", Dim::None),

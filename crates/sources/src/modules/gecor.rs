@@ -16,24 +16,20 @@
 //! found).
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, read_state, Axes, Quantity, Reference, SpectraOut,
+    SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::combustion::{combustion_msp_star, CombustorState, Directivity, TransmissionLoss};
 
 /// The GECOR deck module.
 pub struct Gecor;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
+const PARAMS: &[ParamSpec] = &engine_source_params::<12>(&[
     ParamSpec::new(
         "transmission_loss",
         ParamKind::Choice(&["ge", "pw"]),
@@ -60,12 +56,7 @@ const PARAMS: &[ParamSpec] = &[
         ParamDefault::Text("anopp"),
         "combustion directivity Table II with log10 D(170°) = −0.76, as NASA ANOPP computed (default, evidence in the crate docs), or as published (−0.80)",
     ),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -75,32 +66,6 @@ const INPUTS: &[TableSlot] = &[
         "combustor state by time_s: entrance_mass_flow_{star|kg_s}, entrance_total_pressure_{star|pa}, entrance_total_temperature_{star|k}, exit_total_temperature_{star|k} [, turbine_temperature_drop_{star|k}, turbine_impedance_ratio; aircraft_mach, ambient_sound_speed_m_s, ambient_density_kg_m3 without source_variables] (CNP's output)",
     ),
 ];
-
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
-
-impl Gecor {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "GECOR",
-        title: "Combustion Noise Module (GE)",
-        section: "8.2",
-        summary: "Broadband combustor noise by the GE method (manual 8.2): Π* = 8.85e-7 ṁ_i* \
-         ((T_t,j* − T_t,i*)/T_t,i*)² p_t,i*² g_TT (eq 3) with the GE turbine transmission loss \
-         g_TT = ΔT_des*⁻⁴ (or the P&W loss as an option); ⟨p²⟩* = Π*/(4π r_s*²) D(θ) S(f/f_p) \
-         (1 − M∞cos θ)⁻⁴, f_p = 400 Hz/(1 − M∞cos θ) (eqs 1, 4; Tables II, III, linear, held at \
-         the ends); times the number of engines and (ρ∞c∞²)². Departure: log10 D(170°) = −0.76 \
-         instead of the tabulated −0.80 by default, as NASA ANOPP's STCA core spectra show (0.385 \
-         dB above the table there in every band, at M∞ = 0 too). Validated against those spectra \
-         (tests/sources_jet_core.rs).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
 
 /// The quantities run reads (by these entries) from the `core_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
@@ -124,8 +89,23 @@ const CORE_QUANTITIES: [Quantity; 4] = [
 ];
 
 impl Module for Gecor {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "GECOR",
+            title: "Combustion Noise Module (GE)",
+            section: "8.2",
+            summary: "Broadband combustor noise by the GE method (manual 8.2): Π* = 8.85e-7 ṁ_i* \
+             ((T_t,j* − T_t,i*)/T_t,i*)² p_t,i*² g_TT (eq 3) with the GE turbine transmission loss \
+             g_TT = ΔT_des*⁻⁴ (or the P&W loss as an option); ⟨p²⟩* = Π*/(4π r_s*²) D(θ) S(f/f_p) \
+             (1 − M∞cos θ)⁻⁴, f_p = 400 Hz/(1 − M∞cos θ) (eqs 1, 4; Tables II, III, linear, held at \
+             the ends); times the number of engines and (ρ∞c∞²)². Departure: log10 D(170°) = −0.76 \
+             instead of the tabulated −0.80 by default, as NASA ANOPP's STCA core spectra show (0.385 \
+             dB above the table there in every band, at M∞ = 0 too). Validated against those spectra \
+             (tests/sources_jet_core.rs).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: SOURCE_NOISE_OUT,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)
@@ -189,12 +169,11 @@ impl Module for Gecor {
             };
             s.check()
                 .map_err(|e| Error::input(format!("GECOR at {}: {}", amb.at(i), e.0)))?;
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let v = combustion_msp_star(&s, th, &ax.freqs_hz, radius_star, which, &mut outside);
-                spectra.set(i, k, &v, scale);
+                spectra.set(i, k, &v);
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);

@@ -16,38 +16,23 @@
 //! of the public record (code and pages corpora) found no ANOPP deck or
 //! listing that confirms it.
 
-use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
-};
+use anopp_core::module::{Context, Module, ModuleInfo, ParamSpec, Params, TableSlot};
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, jet_inclination, read_state, Axes, Quantity,
+    Reference, SpectraOut, JET_AREA, JET_TOTAL_TEMPERATURE, SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::jet_mixing::{JetAtTime, JetState, OutsideTables};
 
 /// The SGLJET deck module.
 pub struct Sgljet;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
-    ParamSpec::new(
-        "inclination",
-        ParamKind::Real(Dim::Angle),
-        ParamDefault::Real(0.0),
+const PARAMS: &[ParamSpec] = &engine_source_params::<9>(&[
+    jet_inclination(
         "jet inclination δ to the engine inlet axis, degrees (−90 … 90), in the convective factor 1 − M∞ cos(θ − δ) (eq 8)",
-    )
-    .range(-90.0, 90.0, Severity::Error),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+    ),
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -58,49 +43,34 @@ const INPUTS: &[TableSlot] = &[
     ),
 ];
 
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
-
-impl Sgljet {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SGLJET",
-        title: "Single-Stream Circular Jet Noise Module",
-        section: "8.4",
-        summary: "Shock-free mixing noise of a single circular jet with flight effects by the SAE ARP 876 \
-         method (manual 8.4): acoustic power Π* = 6.67e-5 ρ*^ω V*⁸ P(V*) (eq 3; Tables II, III), \
-         directivity D(θ, V*) (Table IV), Strouhal number S = f*D_j*/(ξ(V* − M∞)) with ξ of Table V, \
-         spectral function F(S, θ, T_t*, V*) (Table VI, quadrilinear), forward-velocity index m(θ) \
-         (Table VII); ⟨p²⟩* = Π* A*/(4π r_s*²) D F (1 − M∞cos(θ − δ))⁻¹ ((V* − M∞)/V*)^m (eq 8), \
-         times the number of engines and (ρ∞c∞²)². Tables from pyNA (MIT), which cites Part 2. \
-         Outside a table the value is held at its edge and a warning counts the lookups (pyNA \
-         extrapolates F linearly in T_t* instead: a departure). V* ≤ M∞ is an error. Validated \
-         against NASA ANOPP's STCA jet spectra (tests/sources_jet_core.rs).",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
 const JET_QUANTITIES: [Quantity; 4] = [
     ("velocity", Dim::Velocity, Reference::SoundSpeed),
     ("density", Dim::Density, Reference::Density),
-    ("area_fe", Dim::Area, Reference::Area),
-    (
-        "total_temperature",
-        Dim::Temperature,
-        Reference::Temperature,
-    ),
+    JET_AREA,
+    JET_TOTAL_TEMPERATURE,
 ];
 
 impl Module for Sgljet {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SGLJET",
+            title: "Single-Stream Circular Jet Noise Module",
+            section: "8.4",
+            summary: "Shock-free mixing noise of a single circular jet with flight effects by the SAE ARP 876 \
+             method (manual 8.4): acoustic power Π* = 6.67e-5 ρ*^ω V*⁸ P(V*) (eq 3; Tables II, III), \
+             directivity D(θ, V*) (Table IV), Strouhal number S = f*D_j*/(ξ(V* − M∞)) with ξ of Table V, \
+             spectral function F(S, θ, T_t*, V*) (Table VI, quadrilinear), forward-velocity index m(θ) \
+             (Table VII); ⟨p²⟩* = Π* A*/(4π r_s*²) D F (1 − M∞cos(θ − δ))⁻¹ ((V* − M∞)/V*)^m (eq 8), \
+             times the number of engines and (ρ∞c∞²)². Tables from pyNA (MIT), which cites Part 2. \
+             Outside a table the value is held at its edge and a warning counts the lookups (pyNA \
+             extrapolates F linearly in T_t* instead: a departure). V* ≤ M∞ is an error. Validated \
+             against NASA ANOPP's STCA jet spectra (tests/sources_jet_core.rs).",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: SOURCE_NOISE_OUT,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)
@@ -128,12 +98,11 @@ impl Module for Sgljet {
             s.check()
                 .map_err(|e| Error::input(format!("SGLJET at {}: {}", amb.at(i), e.0)))?;
             let fstar = ax.freqs_star(amb.sound_speed[i]);
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             let mut at = JetAtTime::new(&s, &fstar, radius_star);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
-                spectra.set(i, k, at.msp_star(th, &mut out), scale);
+                spectra.set(i, k, at.msp_star(th, &mut out));
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);

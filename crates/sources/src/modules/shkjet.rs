@@ -10,31 +10,23 @@
 //! Output `source_noise` as SGLJET's.
 
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::{Dim, Error, Result, Table};
 
 use super::{
-    check_source_input, pressure_scale, read_state, Axes, Quantity, Reference, SpectraOut,
-    BAND_FREQUENCIES, ENGINES, HIGHEST_BAND, LOWEST_BAND, NORMALISED, REFERENCE_AREA,
-    SOURCE_RADIUS, SOURCE_VARIABLES, THETAS,
+    check_source_input, engine_source_params, jet_inclination, read_state, Axes, Quantity,
+    Reference, SpectraOut, JET_AREA, JET_TOTAL_TEMPERATURE, SOURCE_NOISE_OUT, SOURCE_VARIABLES,
 };
 use crate::shock_cell::{shock_msp_star, ShockJet, DEFAULT_SHOCK_CELLS};
 
 /// The SHKJET deck module.
 pub struct Shkjet;
 
-const PARAMS: &[ParamSpec] = &[
-    REFERENCE_AREA,
-    ENGINES,
-    SOURCE_RADIUS,
-    ParamSpec::new(
-        "inclination",
-        ParamKind::Real(Dim::Angle),
-        ParamDefault::Real(0.0),
+const PARAMS: &[ParamSpec] = &engine_source_params::<10>(&[
+    jet_inclination(
         "jet inclination δ to the engine inlet axis, degrees (−90 … 90), in the convective factor (1 − M∞ cos(θ − δ))⁻⁴ (eq 1)",
-    )
-    .range(-90.0, 90.0, Severity::Error),
+    ),
     ParamSpec::new(
         "shock_cells",
         ParamKind::Int,
@@ -42,12 +34,7 @@ const PARAMS: &[ParamSpec] = &[
         "number of shock cells N_s of the interference sum W (eq 6); default 8 as in pyNA (ANOPP's default not seen)",
     )
     .range(1.0, 50.0, Severity::Error),
-    LOWEST_BAND,
-    HIGHEST_BAND,
-    BAND_FREQUENCIES,
-    THETAS,
-    NORMALISED,
-];
+]);
 
 const INPUTS: &[TableSlot] = &[
     SOURCE_VARIABLES,
@@ -58,48 +45,33 @@ const INPUTS: &[TableSlot] = &[
     ),
 ];
 
-const OUTPUTS: &[TableSlot] = &[TableSlot::required(
-    "source_noise",
-    "source_noise",
-    "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
-)];
-
-impl Shkjet {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "SHKJET",
-        title: "Circular Jet Shock-Cell Noise Module",
-        section: "8.5",
-        summary: "Broadband shock-associated noise of an imperfectly expanded circular jet, only where the \
-         fully expanded jet Mach number M_j > 1 (manual 8.5): ⟨p²⟩* = 1.92e-3 A*/(4π r_s*²) (1 + W) \
-         (1 − M∞cos(θ − δ))⁻⁴ β^η H(σ) (eq 1), β = √(M_j² − 1), η by eq 5, σ = 7.80 β (1 − M∞cos θ) \
-         √A* f* (eq 3), W the band-averaged interference of N_s shock cells (eqs 6-7, without the \
-         printed equation's extra b, which would break the coherent bound 1 + W ≤ N_s), C of \
-         Table II read as C (a correlation coefficient, ≤ 1), log10 H of Table III (−0.2 for T_t* < \
-         1.1, extrapolated linearly beyond the table with a warning); times the number of engines \
-         and (ρ∞c∞²)². Elsewhere the levels are the −200 dB floor.",
-        params: PARAMS,
-        inputs: INPUTS,
-        outputs: OUTPUTS,
-    };
-}
-
 /// The quantities run reads (by these entries) from the `jet_parameters` table with
 /// `StateAtTimes::stars` (checked at `anopp check` on a LOADed table).
 const JET_QUANTITIES: [Quantity; 4] = [
     ("mach", Dim::None, Reference::One),
     ("velocity", Dim::Velocity, Reference::SoundSpeed),
-    ("area_fe", Dim::Area, Reference::Area),
-    (
-        "total_temperature",
-        Dim::Temperature,
-        Reference::Temperature,
-    ),
+    JET_AREA,
+    JET_TOTAL_TEMPERATURE,
 ];
 
 impl Module for Shkjet {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "SHKJET",
+            title: "Circular Jet Shock-Cell Noise Module",
+            section: "8.5",
+            summary: "Broadband shock-associated noise of an imperfectly expanded circular jet, only where the \
+             fully expanded jet Mach number M_j > 1 (manual 8.5): ⟨p²⟩* = 1.92e-3 A*/(4π r_s*²) (1 + W) \
+             (1 − M∞cos(θ − δ))⁻⁴ β^η H(σ) (eq 1), β = √(M_j² − 1), η by eq 5, σ = 7.80 β (1 − M∞cos θ) \
+             √A* f* (eq 3), W the band-averaged interference of N_s shock cells (eqs 6-7, without the \
+             printed equation's extra b, which would break the coherent bound 1 + W ≤ N_s), C of \
+             Table II read as C (a correlation coefficient, ≤ 1), log10 H of Table III (−0.2 for T_t* < \
+             1.1, extrapolated linearly beyond the table with a warning); times the number of engines \
+             and (ρ∞c∞²)². Elsewhere the levels are the −200 dB floor.",
+            params: PARAMS,
+            inputs: INPUTS,
+            outputs: SOURCE_NOISE_OUT,
+        }
     }
     fn check(&self, params: &Params) -> Result<Vec<String>> {
         Axes::check(params)
@@ -142,12 +114,11 @@ impl Module for Shkjet {
             };
             supersonic += usize::from(s.jet_mach > 1.0);
             let fstar = ax.freqs_star(amb.sound_speed[i]);
-            let scale = ax.engines * pressure_scale(&amb, i).powi(2);
             for (k, &th) in ax.thetas_deg.iter().enumerate() {
                 let p = shock_msp_star(&s, th, &fstar, radius_star, &mut extrapolated);
-                spectra.set(i, k, &p, scale);
+                spectra.set(i, k, &p);
             }
-            spectra.end_time(i, scale);
+            spectra.end_time(i);
         }
         if let Some(w) = st.warning(&amb) {
             ctx.warn(w);

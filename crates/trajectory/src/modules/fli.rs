@@ -10,7 +10,7 @@
 use anopp_core::field;
 use anopp_core::fill::{self, Field};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::Table;
@@ -98,8 +98,8 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "delta_v",
             ParamKind::Real(Dim::Velocity),
             ParamDefault::Real(30.0),
-            "ΔV: a source_variables row whenever the speed has changed by this much since the last \
-             row (Table I)",
+            "ΔV: a source_variables row whenever the speed has changed by this much since \
+             the last row (Table I)",
         )
         .range(0.01, 1000.0, Severity::Error)
     ),
@@ -252,7 +252,8 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "initial_altitude",
             ParamKind::Real(Dim::Length),
             ParamDefault::Real(0.0),
-            "initial height above the runway h_1 (0 with initial_flight_path_angle <= 0: on the runway)",
+            "initial height above the runway h_1 (0 with initial_flight_path_angle <= 0: on the \
+             runway)",
         )
         .range(0.0, 20000.0, Severity::Error)
     ),
@@ -321,26 +322,10 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
         ),
         |s: &FliInputs| s.gear_retraction_time_s,
     ),
-    field!(
-        FliInputs,
-        dt_s,
-        crate::modules::DT
-    ),
-    field!(
-        FliInputs,
-        tolerance,
-        crate::modules::TOLERANCE
-    ),
-    field!(
-        FliInputs,
-        min_step_s,
-        crate::modules::MIN_STEP
-    ),
-    field!(
-        FliInputs,
-        max_step_s,
-        crate::modules::MAX_STEP
-    ),
+    field!(FliInputs, dt_s, crate::modules::DT),
+    field!(FliInputs, tolerance, crate::modules::TOLERANCE),
+    field!(FliInputs, min_step_s, crate::modules::MIN_STEP),
+    field!(FliInputs, max_step_s, crate::modules::MAX_STEP),
     Field::adapter(
         "ambient_relative",
         ParamSpec::new(
@@ -350,7 +335,7 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
             "relative change of density, sound speed, viscosity or humidity that starts a new \
              source_variables row (0 = every change)",
         )
-        .range(0.0, 100.0, Severity::Error)
+        .range(0.0, 100.0, Severity::Error),
     ),
 ];
 
@@ -504,37 +489,31 @@ pub fn fli_tables_from(
     })
 }
 
-impl Fli {
-    /// The module's one declaration: code, manual section, parameters, tables.
-    pub const INFO: anopp_core::module::ModuleInfo = anopp_core::module::ModuleInfo {
-        code: "FLI",
-        title: "Flight Dynamics Module",
-        section: "2.3",
-        summary:
-            "Two-degree-of-freedom flight dynamics (eqs 1-10, dimensionless eqs 11-17) under the \
-         control table `controls` (time_s, alpha_deg, flap_deg, power_setting; linear in time) and \
-         gear_retraction_time: ground roll with friction τ (eq 3), lift-off when the ground force \
-         vanishes, lift/drag from lift_drag (alpha_deg, flap_deg, optional height_span h/b for \
-         ground effect, cl, cd) plus gear_drag (cl, cd_gear, optional), thrust from the \
-         dimensionless engine_performance table (power_setting, mach, air_flow, fuel_flow, \
-         specific_thrust; eqs 4/5), mass decreasing by the fuel flow (eqs 8/14). RK4 with \
-         step-doubling error control, output every dt; ends at final_time or when speed, x or \
-         height reaches final_speed, final_x, final_altitude. source_variables rows at the control \
-         times, gear retraction and every ΔV (delta_v) of speed change. Defaults from Table I of \
-         2.3; eqs (10), (12), (14) reconstructed (see the crate docs).",
-        params: FLI_PARAMS,
-        inputs: FLI_INPUTS,
-        outputs: super::OUTPUTS,
-    };
-}
-
 impl Module for Fli {
-    fn info(&self) -> &'static anopp_core::module::ModuleInfo {
-        &Self::INFO
+    fn info(&self) -> &'static ModuleInfo {
+        &ModuleInfo {
+            code: "FLI",
+            title: "Flight Dynamics Module",
+            section: "2.3",
+            summary:
+                "Two-degree-of-freedom flight dynamics (eqs 1-10, dimensionless eqs 11-17) under the \
+             control table `controls` (time_s, alpha_deg, flap_deg, power_setting; linear in time) and \
+             gear_retraction_time: ground roll with friction τ (eq 3), lift-off when the ground force \
+             vanishes, lift/drag from lift_drag (alpha_deg, flap_deg, optional height_span h/b for \
+             ground effect, cl, cd) plus gear_drag (cl, cd_gear, optional), thrust from the \
+             dimensionless engine_performance table (power_setting, mach, air_flow, fuel_flow, \
+             specific_thrust; eqs 4/5), mass decreasing by the fuel flow (eqs 8/14). RK4 with \
+             step-doubling error control, output every dt; ends at final_time or when speed, x or \
+             height reaches final_speed, final_x, final_altitude. source_variables rows at the control \
+             times, gear retraction and every ΔV (delta_v) of speed change. Defaults from Table I of \
+             2.3; eqs (10), (12), (14) reconstructed (see the crate docs).",
+            params: FLI_PARAMS,
+            inputs: FLI_INPUTS,
+            outputs: super::OUTPUTS,
+        }
     }
     fn check(&self, p: &Params) -> Result<Vec<String>> {
-        fli_inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
-        Ok(Vec::new())
+        crate::modules::check_inputs(p, fli_inputs)
     }
     fn run(&self, ctx: &mut Context) -> Result<()> {
         let p = ctx.params;

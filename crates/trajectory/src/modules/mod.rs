@@ -49,7 +49,7 @@
 use anopp_core::field;
 use anopp_core::fill::{self, Field};
 use anopp_core::module::{
-    Context, Module, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
+    Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
 use anopp_core::table::Table;
@@ -132,6 +132,14 @@ pub(crate) const RUNWAY_ALTITUDE: ParamSpec = ParamSpec::new(
      ground level, its first row)",
 )
 .range(-500.0, 10000.0, Severity::Warn);
+/// The wing area of JTO and JLD (FLI's has a default).
+pub(crate) const WING_AREA: ParamSpec = ParamSpec::new(
+    "wing_area",
+    ParamKind::Real(Dim::Area),
+    ParamDefault::Required,
+    "wing reference area A_w",
+)
+.range(0.01, 10000.0, Severity::Error);
 pub(crate) const DT: ParamSpec = ParamSpec::new(
     "dt",
     ParamKind::Real(Dim::Time),
@@ -186,6 +194,25 @@ pub(crate) const DELTA_POWER: ParamSpec = ParamSpec::new(
 )
 .range(0.0, 100.0, Severity::Error);
 
+/// The fields of the update criteria that [`source_update`] reads, for a
+/// module's field list: `N = 3`, or `N = 2` without `delta_power` (SFO,
+/// whose power does not change). Their names are those
+/// `SourceUpdate::validate` reports.
+pub(crate) const fn source_update_fields<T, const N: usize>() -> [Field<T>; N] {
+    let all = [
+        Field::adapter("source_update.delta_mach", DELTA_MACH),
+        Field::adapter("source_update.ambient_relative", AMBIENT_UPDATE),
+        Field::adapter("source_update.delta_power", DELTA_POWER),
+    ];
+    let mut out = [all[0]; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = all[i];
+        i += 1;
+    }
+    out
+}
+
 /// Update criteria from `delta_mach`, `ambient_update` and, for a module
 /// that declares `DELTA_POWER` (`power`), `delta_power` (otherwise the
 /// default 1 %: SFO's power does not change).
@@ -205,6 +232,17 @@ pub(crate) fn source_update(p: &Params, power: bool) -> Result<SourceUpdate> {
 pub(crate) fn read_atmosphere(ctx: &Context) -> Result<Atmosphere> {
     let t = ctx.input("atmosphere")?;
     Atmosphere::from_table(t).map_err(|e| e.context(format!("{}: input `atmosphere`", ctx.label)))
+}
+
+/// `check` of JTO, JLD, FLI and UPA: their inputs built as `run` builds
+/// them, at the given runway altitude or 0 (the atmosphere, whose ground
+/// level is the default, is not read at check time).
+pub(crate) fn check_inputs<T>(
+    p: &Params,
+    inputs: fn(&Params, f64) -> Result<T>,
+) -> Result<Vec<String>> {
+    inputs(p, p.opt_real("runway_altitude")?.unwrap_or(0.0))?;
+    Ok(Vec::new())
 }
 
 pub(crate) fn runway_altitude(p: &Params, atm: &Atmosphere) -> Result<f64> {
