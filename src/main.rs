@@ -208,7 +208,27 @@ fn run_one(
     Ok(counts)
 }
 
+/// glibc's allocator gives every block above its mmap threshold (128 KiB
+/// at first, adjusted as blocks are freed) pages of its own and returns
+/// them on free: a module's tables, built and dropped step after step,
+/// then touch fresh pages each time, and the page faults were a quarter of
+/// a whole-aircraft run's CPU time. Above 64 MiB only, and trimming from
+/// 128 MiB, the freed memory is reused instead (task-clock 102 → 81 ms on
+/// the STCA total deck; benches/README.md).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn tune_allocator() {
+    // SAFETY: mallopt only sets allocator parameters; called before any
+    // other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 64 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 128 << 20);
+    }
+}
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn tune_allocator() {}
+
 fn main() -> ExitCode {
+    tune_allocator();
     // Module panics are caught by the executive and reported as a failed
     // run; keep the default hook's backtrace off the user's terminal.
     // ANOPP_BACKTRACE=1 keeps it, for developers hunting the bug.
