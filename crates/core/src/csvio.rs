@@ -213,7 +213,7 @@ fn numbers_only(
 /// one rounding, so the correctly rounded value, the bits std gives
 /// (Clinger's fast path, the one std tries first). Anything else, and
 /// every error, is std's.
-fn parse_f64(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
+pub fn parse_f64(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
     const POW10: [f64; 23] = [
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
         1e17, 1e18, 1e19, 1e20, 1e21, 1e22,

@@ -14,7 +14,8 @@ pub(crate) fn grid(text: &str, origin: &str, axes: &[&str], value: &str) -> Grid
 
 /// The built-in tables are plain numeric CSV (a header, then numbers
 /// separated by commas): read directly, the table `parse_csv` gives them as
-/// (the same numbers by the same `str::parse`; tested below), without its
+/// (the same numbers by the reader's own `csvio::parse_f64`, std's bits;
+/// tested below), without its
 /// general reader: the 8.4 spectral function has 7,920 rows and is read at
 /// every run. A cell equal to the one above it (the axis columns of a long
 /// table mostly are) takes its number without parsing it again.
@@ -45,7 +46,7 @@ fn plain_csv(text: &str, origin: &str) -> Table {
         };
         let x = match col.last() {
             Some(&x) if above[c] == cell => x,
-            _ => match std::str::from_utf8(cell).map(str::parse::<f64>) {
+            _ => match std::str::from_utf8(cell).map(anopp_core::csvio::parse_f64) {
                 Ok(Ok(x)) if x.is_finite() => x,
                 _ => bad(line, "expected a finite number"),
             },
