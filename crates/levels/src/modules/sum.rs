@@ -183,6 +183,16 @@ fn band_frequencies(n: i32) -> (f64, f64) {
 }
 
 impl Rows {
+    fn with_capacity(n: usize) -> Rows {
+        Rows {
+            obs: Vec::with_capacity(n),
+            comp: Vec::with_capacity(n),
+            t: Vec::with_capacity(n),
+            b: Vec::with_capacity(n),
+            f: Vec::with_capacity(n),
+            l: Vec::with_capacity(n),
+        }
+    }
     fn append(&mut self, mut other: Rows) {
         self.obs.append(&mut other.obs);
         self.comp.append(&mut other.comp);
@@ -290,12 +300,13 @@ impl Module for Sum {
         let parts: Vec<Rows> = histories
             .par_iter()
             .map(|(obs, comp, h)| {
-                let mut r = Rows::default();
+                let mut r = Rows::with_capacity(h.iter().map(|(_, s)| s.len()).sum());
                 r.push(obs, comp, h);
                 r
             })
             .collect();
-        let mut rows = Rows::default();
+        let n: usize = parts.iter().map(|p| p.t.len()).sum();
+        let mut rows = Rows::with_capacity(n);
         for p in parts {
             rows.append(p);
         }
