@@ -3,17 +3,45 @@
 //! the process: the PRO runs of an aircraft's components share the points.
 //! A hit is exactly the value the evaluation gives; the memo stops growing
 //! at `MAX_POINTS`, which only costs recomputation.
+//!
+//! Runs at the same time split the work: a run claims each of its points
+//! not yet claimed ([`claim`]), computes those, then takes the others
+//! ([`wait`]), waiting only for points another run is computing. A claim
+//! is released when dropped unfulfilled (an error, a panic), and its
+//! waiters then compute the point themselves: no run waits on a point no
+//! one is computing. A claimant computes between claim and fulfilment
+//! without waiting on anything, so waits always end.
 
 use crate::ground::{GroundEffect, ReflectionGeometry, Surface};
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
 
 const MAX_POINTS: usize = 4096;
-type Memo = Mutex<HashMap<Vec<u64>, Arc<Vec<f64>>>>;
+
+enum Slot {
+    /// Claimed, being computed.
+    Pending,
+    Ready(Arc<Vec<f64>>),
+}
+
+struct Memo {
+    slots: Mutex<HashMap<Vec<u64>, Slot>>,
+    /// Signalled when a pending slot is fulfilled or released.
+    settled: Condvar,
+}
 
 fn memo() -> &'static Memo {
     static MEMO: OnceLock<Memo> = OnceLock::new();
-    MEMO.get_or_init(|| Mutex::new(HashMap::new()))
+    MEMO.get_or_init(|| Memo {
+        slots: Mutex::new(HashMap::new()),
+        settled: Condvar::new(),
+    })
+}
+
+/// The slots, or None when a panic poisoned them (the memo is then
+/// bypassed: every run computes its own points).
+fn slots() -> Option<MutexGuard<'static, HashMap<Vec<u64>, Slot>>> {
+    memo().slots.lock().ok()
 }
 
 /// Every field, destructured: a field added to either struct must be
@@ -53,14 +81,244 @@ pub fn key(g: &GroundEffect, geo: &ReflectionGeometry, c: f64) -> Vec<u64> {
     ]
 }
 
-pub fn get(key: &Vec<u64>) -> Option<Arc<Vec<f64>>> {
-    memo().lock().ok()?.get(key).cloned()
+/// What [`claim`] found.
+pub enum Claim {
+    /// Computed already.
+    Ready(Arc<Vec<f64>>),
+    /// This caller's to compute and [`Pending::fulfil`].
+    Mine(Pending),
+    /// Another caller is computing it ([`wait`] for it): the key back.
+    Theirs(Vec<u64>),
+    /// The memo is full (or unusable): compute without it.
+    Bypass,
 }
 
-pub fn insert(key: Vec<u64>, factors: Vec<f64>) {
-    if let Ok(mut m) = memo().lock() {
-        if m.len() < MAX_POINTS {
-            m.insert(key, Arc::new(factors));
+/// A claimed point; released (removed, waiters woken) when dropped
+/// unfulfilled.
+pub struct Pending {
+    key: Option<Vec<u64>>,
+}
+
+impl Pending {
+    pub fn fulfil(mut self, factors: Vec<f64>) -> Arc<Vec<f64>> {
+        let v = Arc::new(factors);
+        if let Some(key) = self.key.take() {
+            let mut m = memo().slots.lock().unwrap_or_else(|e| e.into_inner());
+            m.insert(key, Slot::Ready(v.clone()));
+            drop(m);
+            memo().settled.notify_all();
         }
+        v
+    }
+}
+
+impl Drop for Pending {
+    fn drop(&mut self) {
+        if let Some(key) = self.key.take() {
+            // A poisoned lock still releases the claim.
+            let mut m = memo().slots.lock().unwrap_or_else(|e| e.into_inner());
+            m.remove(&key);
+            drop(m);
+            memo().settled.notify_all();
+        }
+    }
+}
+
+/// Claim `key` unless it is computed or claimed already.
+pub fn claim(key: Vec<u64>) -> Claim {
+    let Some(mut m) = slots() else {
+        return Claim::Bypass;
+    };
+    match m.get(&key) {
+        Some(Slot::Ready(v)) => Claim::Ready(v.clone()),
+        Some(Slot::Pending) => Claim::Theirs(key),
+        None if m.len() >= MAX_POINTS => Claim::Bypass,
+        None => {
+            m.insert(key.clone(), Slot::Pending);
+            Claim::Mine(Pending { key: Some(key) })
+        }
+    }
+}
+
+/// The factors of `key`, waiting while another caller computes them; None
+/// when no one has them (never claimed, or released unfulfilled).
+pub fn wait(key: &[u64]) -> Option<Arc<Vec<f64>>> {
+    let mut m = slots()?;
+    loop {
+        match m.get(key) {
+            Some(Slot::Ready(v)) => return Some(v.clone()),
+            Some(Slot::Pending) => m = memo().settled.wait(m).ok()?,
+            None => return None,
+        }
+    }
+}
+
+/// Keep factors computed without a claim (while there is room and no one
+/// has them).
+pub fn insert(key: Vec<u64>, factors: Arc<Vec<f64>>) {
+    if let Some(mut m) = slots() {
+        if m.len() < MAX_POINTS && !m.contains_key(&key) {
+            m.insert(key, Slot::Ready(factors));
+        }
+    }
+}
+
+/// A point's factors after [`share`].
+pub enum Shared {
+    /// Computed here or found computed.
+    Have(Arc<Vec<f64>>),
+    /// Claimed by another run: [`wait`] for this key.
+    Theirs(Vec<u64>),
+    /// Left to the caller (no geometry, an error, a full memo): computed
+    /// and reported where the point is reached.
+    Compute,
+}
+
+/// The observer state, ground and sound speed of a point (eqs 19–20: ρ and
+/// c at the observer) and its geometry (eqs 15–18), as PRO takes them.
+pub struct PointGround {
+    pub ground: GroundEffect,
+    pub sound_speed_m_s: f64,
+    pub geometry: Result<ReflectionGeometry, crate::ground::GroundError>,
+}
+
+/// The memo key of a point: [`key`] and the subband frequencies.
+pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_hz: &[f64]) -> Vec<u64> {
+    let mut k = key(&pg.ground, geo, pg.sound_speed_m_s);
+    k.extend(frequencies_hz.iter().map(|f| f.to_bits()));
+    k
+}
+
+/// Claim and compute every point of `points` no one has claimed, in order
+/// (runs on the same geometry then take turns), and note the rest.
+/// `factors` evaluates a point (the caller's evaluator for its state).
+pub fn share<F>(points: &[PointGround], frequencies_hz: &[f64], mut factors: F) -> Vec<Shared>
+where
+    F: FnMut(&PointGround, &ReflectionGeometry) -> Option<Vec<f64>>,
+{
+    points
+        .iter()
+        .map(|pg| {
+            let Ok(geo) = &pg.geometry else {
+                return Shared::Compute;
+            };
+            match claim(point_key(pg, geo, frequencies_hz)) {
+                Claim::Ready(v) => Shared::Have(v),
+                Claim::Theirs(k) => Shared::Theirs(k),
+                Claim::Bypass => Shared::Compute,
+                // An error releases the claim (dropped unfulfilled).
+                Claim::Mine(p) => {
+                    factors(pg, geo).map_or(Shared::Compute, |v| Shared::Have(p.fulfil(v)))
+                }
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Keys no path point has (the memo is the process's): a tag the real
+    /// keys never start with.
+    fn test_key(n: u64) -> Vec<u64> {
+        vec![u64::MAX, n]
+    }
+
+    #[test]
+    fn a_point_is_claimed_once_and_waiters_get_its_value() {
+        let k = test_key(1);
+        let Claim::Mine(p) = claim(k.clone()) else {
+            panic!("a new key is the first caller's");
+        };
+        assert!(matches!(claim(k.clone()), Claim::Theirs(_)));
+        let waiter = {
+            let k = k.clone();
+            std::thread::spawn(move || wait(&k))
+        };
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        p.fulfil(vec![1.5, 2.5]);
+        assert_eq!(waiter.join().unwrap().as_deref(), Some(&vec![1.5, 2.5]));
+        assert!(matches!(claim(k.clone()), Claim::Ready(v) if *v == vec![1.5, 2.5]));
+        // insert keeps what is there.
+        insert(k.clone(), Arc::new(vec![9.0]));
+        assert_eq!(wait(&k).as_deref(), Some(&vec![1.5, 2.5]));
+    }
+
+    #[test]
+    fn a_claim_dropped_or_panicking_releases_its_waiters() {
+        let k = test_key(2);
+        let Claim::Mine(p) = claim(k.clone()) else {
+            panic!("a new key is the first caller's");
+        };
+        let waiter = {
+            let k = k.clone();
+            std::thread::spawn(move || wait(&k))
+        };
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        drop(p);
+        assert_eq!(waiter.join().unwrap(), None);
+        // The key is free again: a claimant that panics releases it too.
+        let claimant = {
+            let k = k.clone();
+            std::thread::spawn(move || {
+                let _p = match claim(k) {
+                    Claim::Mine(p) => p,
+                    _ => return,
+                };
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                panic!("claimant fails");
+            })
+        };
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        let w = wait(&k);
+        assert!(claimant.join().is_err());
+        assert_eq!(w, None);
+        assert!(matches!(claim(k), Claim::Mine(_)));
+    }
+
+    /// Two callers sharing their points compute each point once between
+    /// them, and both end with every point's value.
+    #[test]
+    fn sharing_callers_split_the_points() {
+        let points: Vec<PointGround> = (0..64)
+            .map(|i| PointGround {
+                ground: GroundEffect {
+                    incoherence: 0.0123,
+                    ..GroundEffect::default()
+                },
+                sound_speed_m_s: 340.0,
+                geometry: crate::ground::reflection_geometry(10.0 + i as f64, 1.2, 100.0),
+            })
+            .collect();
+        let freqs = [100.0, 200.0];
+        let computed = std::sync::atomic::AtomicUsize::new(0);
+        let run = || {
+            let shared = share(&points, &freqs, |_, geo| {
+                computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                std::thread::sleep(std::time::Duration::from_micros(200));
+                Some(vec![geo.r_direct_m])
+            });
+            shared
+                .into_iter()
+                .zip(&points)
+                .map(|(s, pg)| match s {
+                    Shared::Have(v) => v[0],
+                    Shared::Theirs(k) => wait(&k).expect("the other caller fulfils")[0],
+                    Shared::Compute => pg.geometry.as_ref().unwrap().r_direct_m,
+                })
+                .collect::<Vec<f64>>()
+        };
+        let (a, b) = std::thread::scope(|sc| {
+            let a = sc.spawn(run);
+            let b = sc.spawn(run);
+            (a.join().unwrap(), b.join().unwrap())
+        });
+        let want: Vec<f64> = points
+            .iter()
+            .map(|p| p.geometry.as_ref().unwrap().r_direct_m)
+            .collect();
+        assert_eq!((a, b), (want.clone(), want));
+        assert_eq!(computed.into_inner(), points.len());
     }
 }

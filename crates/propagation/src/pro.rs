@@ -126,7 +126,9 @@ use atmosphere::Atmosphere;
 pub use crate::modules::pro::{component_name, pro_settings, PRO_PARAMS};
 pub use crate::source_range::{outside_policy, resolve_source_radius, tally_outside, OutsideStats};
 
-use crate::ground::{reflection_geometry_from_elevation, GroundEffect, GroundTable, Surface};
+use crate::ground::{
+    reflection_geometry_from_elevation, GroundEffect, GroundTable, SubbandFactors, Surface,
+};
 use crate::ground_memo;
 use crate::source_table::row_bands;
 use crate::source_table::unique_sorted;
@@ -420,7 +422,33 @@ pub fn received_spectra_shielded(
     };
     let (mut ln_alpha, mut g_cached, mut att) = (Vec::new(), Vec::new(), Vec::new());
     let mut obs_memo: Option<(f64, atmosphere::AmbientState)> = None;
+    // Direct evaluation of eq (18): the subband frequencies and the
+    // evaluator for the observer's state are the run's; the points'
+    // factors are claimed and computed first, shared with any PRO run on
+    // the same geometry at the same time (ground_memo).
+    let direct = s.effects.ground && s.ground_table.is_none() && s.reflection_cache.is_none();
+    let subband_hz: Vec<f64> = bands
+        .iter()
+        .flat_map(|band| (0..nb).map(move |hh| fc(band) * subband_w.powi(hh as i32 - m)))
+        .collect();
+    let mut evaluator: Option<SubbandFactors> = None;
+    let mut shared = if direct {
+        let pgs: Vec<ground_memo::PointGround> = points
+            .iter()
+            .map(|p| point_ground(p, atm, s, &mut obs_memo))
+            .collect();
+        ground_memo::share(&pgs, &subband_hz, |pg, geo| {
+            let e = evaluator_for(&mut evaluator, &pg.ground, pg.sound_speed_m_s, &subband_hz);
+            let mut g = Vec::with_capacity(subband_hz.len());
+            e.factors(geo, &mut g).ok()?;
+            Some(g)
+        })
+    } else {
+        Vec::new()
+    }
+    .into_iter();
     for p in points {
+        let pre = shared.next();
         total.iter_mut().for_each(|x| *x = 0.0);
         for t in sources {
             t.at(
@@ -442,14 +470,7 @@ pub fn received_spectra_shielded(
         let gamma = p.elevation_deg.to_radians();
         let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
                                                   // An observer's points share its height: its state is looked up once.
-        let obs = match obs_memo {
-            Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
-            _ => {
-                let st = atm.at_altitude(ground_alt + h);
-                obs_memo = Some((h, st));
-                st
-            }
-        };
+        let obs = observer_state(atm, h, &mut obs_memo);
         let src = atm.at_altitude(ground_alt + z_s);
         // Eq (2): spreading and impedance.
         let spread =
@@ -548,93 +569,40 @@ pub fn received_spectra_shielded(
             let mut g_eff = s.ground;
             g_eff.air_density_kg_m3 = obs.density_kg_m3;
             let c = obs.sound_speed_m_s;
-            // The cache's cell is found once per geometry, not per subband.
-            let cache = s.reflection_cache.as_deref().filter(|cache| {
-                cache.sound_speed_m_s == c
-                    && cache.ground.air_density_kg_m3 == g_eff.air_density_kg_m3
-            });
-            let hard_cache = cache.is_some_and(|ch| ch.ground.surface == Surface::Hard);
-            let cell = cache.filter(|_| !hard_cache).and_then(|ch| ch.locate(&geo));
-            let eps = cache.map_or(0.0, |ch| ch.ground.epsilon());
-            // Every subband of the cell at once (vectorised).
-            let all_cached = match (cache, &cell) {
-                (Some(ch), Some(cl)) if !hard_cache => {
-                    ch.factors_in(cl, eps, &mut g_cached);
-                    true
-                }
-                _ => false,
-            };
-            if all_cached {
-                for (x, g) in sub.iter_mut().zip(&g_cached) {
-                    *x *= g; // eq (21)
-                }
-            }
-            // Direct evaluation only: the factors of this point may have
-            // been computed by an earlier PRO run on the same geometry.
-            let direct = s.ground_table.is_none() && s.reflection_cache.is_none();
-            let memo_key = direct.then(|| {
-                let mut k = ground_memo::key(&g_eff, &geo, c);
-                for band in bands {
-                    for hh in 0..nb {
-                        k.push((fc(band) * subband_w.powi(hh as i32 - m)).to_bits());
-                    }
-                }
-                k
-            });
-            let hit = memo_key.as_ref().and_then(ground_memo::get);
-            if let Some(g) = &hit {
-                sub.iter_mut().zip(g.iter()).for_each(|(x, g)| *x *= g); // eq (21)
-            }
-            let mut computed = Vec::new();
-            for (i, band) in bands
-                .iter()
-                .enumerate()
-                .filter(|_| hit.is_none() && !all_cached)
-            {
-                for hh in 0..nb {
-                    let f = fc(band) * subband_w.powi(hh as i32 - m);
-                    let cached = match cache {
-                        Some(ch) if hard_cache => ch.factor(i * nb + hh, &geo),
-                        _ => None,
-                    };
-                    let g = match (&s.ground_table, cached) {
-                        (_, Some(g)) => Ok(g),
-                        (None, None) => g_eff.subband_factor_for(f, &geo, c),
-                        (Some(tab), None) => {
-                            let k = 2.0 * std::f64::consts::PI * f / c;
-                            let eta = if matches!(g_eff.surface, Surface::Hard) {
-                                0.0
-                            } else {
-                                g_eff.eta(f).unwrap_or(0.0)
-                            };
-                            let x = [
-                                k * geo.path_difference_m,
-                                geo.cos_incidence,
-                                eta,
-                                k * geo.r_reflected_m,
-                            ];
-                            if table_covers(tab, &x) {
-                                tab.interpolate(x[0], x[1], x[2], x[3])
-                            } else {
-                                // Outside the table's ranges (beyond N_d dips,
-                                // past θ_u, f or r out of range) the table would
-                                // hold its edge values: evaluate directly.
-                                g_eff.subband_factor_for(f, &geo, c)
-                            }
+            if direct {
+                let (have, key) = match pre {
+                    Some(ground_memo::Shared::Have(g)) => (Some(g), None),
+                    Some(ground_memo::Shared::Theirs(k)) => (ground_memo::wait(&k), Some(k)),
+                    _ => (None, None),
+                };
+                let g = match have {
+                    Some(g) => g,
+                    None => {
+                        let mut g = Vec::with_capacity(subband_hz.len());
+                        evaluator_for(&mut evaluator, &g_eff, c, &subband_hz)
+                            .factors(&geo, &mut g)
+                            .map_err(|(j, e)| {
+                                Error::run(format!(
+                                    "PRO ground effect at t = {} s, {:.1} Hz: {e}",
+                                    p.reception_time_s, subband_hz[j]
+                                ))
+                            })?;
+                        let g = std::sync::Arc::new(g);
+                        if let Some(k) = key {
+                            ground_memo::insert(k, g.clone());
                         }
+                        g
                     }
-                    .map_err(|e| {
+                };
+                sub.iter_mut().zip(g.iter()).for_each(|(x, g)| *x *= g); // eq (21)
+            } else {
+                ground_by_table_or_cache(&mut sub, &mut g_cached, &subband_hz, &geo, &g_eff, c, s)
+                    .map_err(|(f, e)| {
                         Error::run(format!(
                             "PRO ground effect at t = {} s, {f:.1} Hz: {e}",
                             p.reception_time_s
                         ))
                     })?;
-                    sub[i * nb + hh] *= g; // eq (21)
-                    computed.push(g);
-                }
-            }
-            if let (Some(k), None) = (memo_key, hit) {
-                ground_memo::insert(k, computed);
             }
         }
         // Eq (22): recombine.
@@ -644,6 +612,120 @@ pub fn received_spectra_shielded(
         out.push(spectrum);
     }
     Ok(out)
+}
+
+/// The evaluator for the observer state (an observer's points share it,
+/// so it is built once per observer).
+fn evaluator_for<'e>(
+    slot: &'e mut Option<SubbandFactors>,
+    g: &GroundEffect,
+    c: f64,
+    subband_hz: &[f64],
+) -> &'e SubbandFactors {
+    if slot.as_ref().is_some_and(|e| !e.is_for(g, c)) {
+        *slot = None;
+    }
+    slot.get_or_insert_with(|| SubbandFactors::new(g, subband_hz, c))
+}
+
+/// A point's ground, sound speed and reflection geometry, as the main loop
+/// of [`received_spectra_shielded`] takes them.
+fn point_ground(
+    p: &PathPoint,
+    atm: &Atmosphere,
+    s: &ProSettings,
+    obs_memo: &mut Option<(f64, atmosphere::AmbientState)>,
+) -> ground_memo::PointGround {
+    let (r, h) = (p.distance_m, p.observer_height_m);
+    let obs = observer_state(atm, h, obs_memo);
+    let mut ground = s.ground;
+    ground.air_density_kg_m3 = obs.density_kg_m3;
+    let gamma = p.elevation_deg.to_radians();
+    ground_memo::PointGround {
+        ground,
+        sound_speed_m_s: obs.sound_speed_m_s,
+        geometry: reflection_geometry_from_elevation(r, gamma.max(-std::f64::consts::FRAC_PI_2), h),
+    }
+}
+
+/// The atmosphere at the observer's height; an observer's points share
+/// it, so it is looked up once.
+fn observer_state(
+    atm: &Atmosphere,
+    h: f64,
+    memo: &mut Option<(f64, atmosphere::AmbientState)>,
+) -> atmosphere::AmbientState {
+    match *memo {
+        Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
+        _ => {
+            let st = atm.at_altitude(atm.ground_altitude_m() + h);
+            *memo = Some((h, st));
+            st
+        }
+    }
+}
+
+/// Eq (21) with the GRA table (`ground_method = "table"`) or the
+/// reflection cache (`"cache"`), eq (18) directly where neither applies;
+/// an error with the subband frequency it arose at.
+fn ground_by_table_or_cache(
+    sub: &mut [f64],
+    g_cached: &mut Vec<f64>,
+    subband_hz: &[f64],
+    geo: &crate::ground::ReflectionGeometry,
+    g_eff: &GroundEffect,
+    c: f64,
+    s: &ProSettings,
+) -> std::result::Result<(), (f64, crate::ground::GroundError)> {
+    // The cache's cell is found once per geometry, not per subband.
+    let cache = s.reflection_cache.as_deref().filter(|cache| {
+        cache.sound_speed_m_s == c && cache.ground.air_density_kg_m3 == g_eff.air_density_kg_m3
+    });
+    let hard_cache = cache.is_some_and(|ch| ch.ground.surface == Surface::Hard);
+    let cell = cache.filter(|_| !hard_cache).and_then(|ch| ch.locate(geo));
+    if let (Some(ch), Some(cl)) = (cache, &cell) {
+        // Every subband of the cell at once (vectorised).
+        ch.factors_in(cl, ch.ground.epsilon(), g_cached);
+        for (x, g) in sub.iter_mut().zip(g_cached.iter()) {
+            *x *= g; // eq (21)
+        }
+        return Ok(());
+    }
+    for (j, &f) in subband_hz.iter().enumerate() {
+        let cached = match cache {
+            Some(ch) if hard_cache => ch.factor(j, geo),
+            _ => None,
+        };
+        let g = match (&s.ground_table, cached) {
+            (_, Some(g)) => Ok(g),
+            (None, None) => g_eff.subband_factor_for(f, geo, c),
+            (Some(tab), None) => {
+                let k = 2.0 * std::f64::consts::PI * f / c;
+                let eta = if matches!(g_eff.surface, Surface::Hard) {
+                    0.0
+                } else {
+                    g_eff.eta(f).unwrap_or(0.0)
+                };
+                let x = [
+                    k * geo.path_difference_m,
+                    geo.cos_incidence,
+                    eta,
+                    k * geo.r_reflected_m,
+                ];
+                if table_covers(tab, &x) {
+                    tab.interpolate(x[0], x[1], x[2], x[3])
+                } else {
+                    // Outside the table's ranges (beyond N_d dips, past
+                    // θ_u, f or r out of range) the table would hold its
+                    // edge values: evaluate directly.
+                    g_eff.subband_factor_for(f, geo, c)
+                }
+            }
+        }
+        .map_err(|e| (f, e))?;
+        sub[j] *= g; // eq (21)
+    }
+    Ok(())
 }
 
 #[cfg(test)]
