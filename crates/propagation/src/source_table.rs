@@ -62,7 +62,8 @@ impl<'a> SourceRows<'a> {
             None
         };
         let level = t.real(level_column)?;
-        if !in_db {
+        // Tested without branching per row, searched when one is found.
+        if !in_db && level.iter().fold(false, |neg, x| neg | (*x < 0.0)) {
             if let Some(i) = level.iter().position(|x| *x < 0.0) {
                 return Err(Error::input(format!(
                     "{}: {}: negative mean-square pressure",
@@ -104,31 +105,46 @@ impl<'a> SourceRows<'a> {
 pub fn row_bands(t: &Table, band: &[f64]) -> Result<(Vec<i32>, Vec<Band>)> {
     let mut seen: Vec<(u64, Band)> = Vec::new();
     let mut band_n = Vec::with_capacity(band.len());
-    // Long tables hold a band in runs of rows: the previous row's first.
-    let mut last: Option<(u64, i32)> = None;
-    for (i, &b) in band.iter().enumerate() {
-        if let Some((bits, n)) = last {
-            if bits == b.to_bits() {
-                band_n.push(n);
-                continue;
-            }
-        }
-        let n = match seen.iter().find(|(bits, _)| *bits == b.to_bits()) {
-            Some(&(_, bb)) => bb.n,
-            None => {
-                let bb = Band::from_hz(b).ok_or_else(|| {
-                    Error::input(format!(
-                        "{}: {}: {b} Hz is not a 1/3-octave band",
-                        t.origin,
-                        t.row_label(i)
-                    ))
-                })?;
-                seen.push((b.to_bits(), bb));
-                bb.n
-            }
+    // Long tables hold a band in runs of rows, of one length, cycling
+    // through the bands: a run is tried at the previous one's length and
+    // its value at the slot after the previous one's in `seen`, before
+    // the scan and the search.
+    let (mut i, mut len, mut slot) = (0, 0, 0);
+    while i < band.len() {
+        let b = band[i];
+        let bits = b.to_bits();
+        let rest = &band[i..];
+        let run = if len > 0
+            && len <= rest.len()
+            && all_bits(&rest[..len], b)
+            && rest.get(len).is_none_or(|x| x.to_bits() != bits)
+        {
+            len
+        } else {
+            rest.iter()
+                .position(|x| x.to_bits() != bits)
+                .unwrap_or(rest.len())
         };
-        last = Some((b.to_bits(), n));
-        band_n.push(n);
+        let next = if slot + 1 < seen.len() { slot + 1 } else { 0 };
+        slot = match seen.get(next) {
+            Some(&(sb, _)) if sb == bits => next,
+            _ => match seen.iter().position(|(sb, _)| *sb == bits) {
+                Some(k) => k,
+                None => {
+                    let bb = Band::from_hz(b).ok_or_else(|| {
+                        Error::input(format!(
+                            "{}: {}: {b} Hz is not a 1/3-octave band",
+                            t.origin,
+                            t.row_label(i)
+                        ))
+                    })?;
+                    seen.push((bits, bb));
+                    seen.len() - 1
+                }
+            },
+        };
+        band_n.resize(i + run, seen[slot].1.n);
+        (i, len) = (i + run, run);
     }
     let mut bands: Vec<Band> = Vec::new();
     for (_, bb) in seen {
@@ -199,16 +215,41 @@ fn source_radius(t: &Table) -> Result<Option<f64>> {
         return Ok(None);
     }
     let r = t.real(schema::SOURCE_RADIUS_M)?;
-    if let Some(i) = r.iter().position(|x| *x != r[0] || !(*x > 0.0)) {
-        return Err(Error::input(format!(
-            "{}: {}: source_radius_m must be one positive value for the whole table, found {} after {}",
-            t.origin,
-            t.row_label(i),
-            r[i],
-            r[0]
-        )));
+    // Once r[0] > 0, `x != r[0] || !(x > 0)` is "other bits than r[0]":
+    // tested without branching per row, searched on a miss.
+    let all_r0 = r[0] > 0.0 && all_bits(r, r[0]);
+    if !all_r0 {
+        if let Some(i) = r.iter().position(|x| *x != r[0] || !(*x > 0.0)) {
+            return Err(Error::input(format!(
+                "{}: {}: source_radius_m must be one positive value for the whole table, found {} after {}",
+                t.origin,
+                t.row_label(i),
+                r[i],
+                r[0]
+            )));
+        }
     }
     Ok(Some(r[0]))
+}
+
+/// Whether `v` holds exactly the bits of `want`, compared without
+/// branching per element (the layout checks below run over every row).
+fn same_bits(v: &[f64], want: &[f64]) -> bool {
+    v.len() == want.len()
+        && v.iter()
+            .zip(want)
+            .fold(true, |same, (a, b)| same & (a.to_bits() == b.to_bits()))
+}
+
+/// Whether every value of `v` has the bits of `x` (eight at a time,
+/// without branching per element).
+fn all_bits(v: &[f64], x: f64) -> bool {
+    let b = x.to_bits();
+    let chunks = v.chunks_exact(8);
+    let tail = chunks.remainder().iter().all(|a| a.to_bits() == b);
+    tail && chunks
+        .into_iter()
+        .all(|c| c.iter().fold(true, |same, a| same & (a.to_bits() == b)))
 }
 
 /// The axes (times, θ, φ) when the rows are the full grid in the order the
@@ -252,21 +293,25 @@ fn product_layout(
     if !(increasing(&times) && increasing(&thetas) && increasing(&phis)) {
         return None;
     }
+    // Every row against its node, one (time, band) block of rows at a
+    // time: the block's time and band, its θ (each repeated nφ times) and φ
+    // (cycling) columns.
     let b0 = band_n[0];
-    let mut r = 0;
-    for &t in &times {
+    let theta_block: Vec<f64> = thetas
+        .iter()
+        .flat_map(|th| std::iter::repeat_n(*th, nph))
+        .collect();
+    let phi_block: Vec<f64> = (0..nth).flat_map(|_| phis.iter().copied()).collect();
+    for (it, &t) in times.iter().enumerate() {
         for ib in 0..nb {
-            for &th in &thetas {
-                for &ph in &phis {
-                    let ok = same(time[r], t)
-                        && band_n[r] == b0 + ib as i32
-                        && same(theta[r], th)
-                        && phi.is_none_or(|p| same(p[r], ph));
-                    if !ok {
-                        return None;
-                    }
-                    r += 1;
-                }
+            let r = (it * nb + ib) * per_band;
+            let rows = r..r + per_band;
+            let ok = all_bits(&time[rows.clone()], t)
+                && band_n[rows.clone()].iter().all(|b| *b == b0 + ib as i32)
+                && same_bits(&theta[rows.clone()], &theta_block)
+                && phi.is_none_or(|p| same_bits(&p[rows], &phi_block));
+            if !ok {
+                return None;
             }
         }
     }
@@ -284,32 +329,21 @@ impl SourceTable {
         let rows = SourceRows::read(t)?;
         let time = rows.require_time()?;
         let theta = rows.theta_deg;
-        let zeros;
-        let phi: &[f64] = match rows.phi_deg {
-            Some(p) => p,
-            None => {
-                zeros = vec![0.0; t.rows()];
-                &zeros
-            }
-        };
         let to_msp = |l: f64| P_REF * P_REF * 10f64.powf(l / 10.0);
         if let Some((times, thetas, phis)) = product_layout(time, &rows.band_n, theta, rows.phi_deg)
         {
             // The source modules' row order: each value's place follows from
             // its row, with no search (the same grid the general path finds).
-            let (nth, nph, nb) = (thetas.len(), phis.len(), rows.bands.len());
+            // Row block (time, band) holds the (θ, φ) nodes in order: its
+            // values go to every nb-th place from (time's nodes, band).
+            let (per_band, nb) = (thetas.len() * phis.len(), rows.bands.len());
+            let in_db = rows.in_db();
             let mut values = vec![0.0; rows.level.len()];
-            let mut r = 0;
-            for it in 0..times.len() {
-                for ib in 0..nb {
-                    for ith in 0..nth {
-                        for iph in 0..nph {
-                            let l = rows.level[r];
-                            values[((it * nth + ith) * nph + iph) * nb + ib] =
-                                if rows.in_db() { to_msp(l) } else { l };
-                            r += 1;
-                        }
-                    }
+            for (k, block) in rows.level.chunks(per_band).enumerate() {
+                let (it, ib) = (k / nb, k % nb);
+                let dst = &mut values[it * per_band * nb..(it + 1) * per_band * nb];
+                for (node, &l) in dst.chunks_exact_mut(nb).zip(block) {
+                    node[ib] = if in_db { to_msp(l) } else { l };
                 }
             }
             return Ok(SourceTable {
@@ -326,6 +360,14 @@ impl SourceTable {
             rows.level.iter().map(|&l| to_msp(l)).collect()
         } else {
             rows.level.to_vec()
+        };
+        let zeros;
+        let phi: &[f64] = match rows.phi_deg {
+            Some(p) => p,
+            None => {
+                zeros = vec![0.0; t.rows()];
+                &zeros
+            }
         };
         let times = unique_sorted(time);
         let thetas = unique_sorted(theta);
@@ -533,6 +575,31 @@ mod tests {
         let negative = table(vec![msp(vec![1.0, -1.0])]);
         let e = SourceRows::read(&negative).unwrap_err();
         assert!(e.message.contains("row 2: negative"), "{}", e.message);
+    }
+
+    /// Runs of one length cycling through the bands (the source modules'
+    /// layout), then runs of other lengths and bands revisited out of
+    /// order: each row's band is its own value's.
+    #[test]
+    fn row_bands_is_each_rows_band() {
+        let hz = [50.0, 63.0, 80.0, 100.0, 125.0];
+        let mut band: Vec<f64> = (0..6).flat_map(|k| vec![hz[k % 5]; 3]).collect();
+        for (k, n) in [(2, 1), (0, 4), (4, 3), (4, 3), (1, 2), (3, 3), (0, 1)] {
+            band.extend(std::iter::repeat_n(hz[k], n));
+        }
+        let t = Table::new("noise").with(Column::real("band", Dim::Frequency, band.clone()));
+        let (band_n, bands) = row_bands(&t, &band).unwrap();
+        let want: Vec<i32> = band.iter().map(|b| Band::from_hz(*b).unwrap().n).collect();
+        assert_eq!(band_n, want);
+        assert_eq!(
+            bands.iter().map(|b| b.n).collect::<Vec<_>>(),
+            [17, 18, 19, 20, 21]
+        );
+        // A band off the set in a run of the cycle's length: its first row.
+        band[7] = 70.0;
+        band[8] = 70.0;
+        let e = row_bands(&t, &band).unwrap_err();
+        assert!(e.message.contains("row 8: 70 Hz"), "{}", e.message);
     }
 
     #[test]
