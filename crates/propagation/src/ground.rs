@@ -217,12 +217,32 @@ pub fn delany_bazley_admittance(eta: f64) -> Result<Complex64, GroundError> {
     Ok(reciprocal(z))
 }
 
+/// `|z| == 0` without the `hypot`: |z| is 0 exactly when both parts are
+/// (a NaN part gives a NaN or infinite |z|, and false here too).
+fn is_zero(z: Complex64) -> bool {
+    z.re == 0.0 && z.im == 0.0
+}
+
+/// `|τ| >= ASYMPTOTIC_TAU`, with the `hypot` only near the switch: |τ|²
+/// (within a few ulps of the square of |τ|) decides outside a factor √2.
+fn beyond_asymptotic(tau: Complex64) -> bool {
+    let n2 = tau.norm_sqr();
+    let a2 = ASYMPTOTIC_TAU * ASYMPTOTIC_TAU;
+    if n2 < 0.5 * a2 {
+        false
+    } else if n2 > 2.0 * a2 {
+        true
+    } else {
+        tau.norm() >= ASYMPTOTIC_TAU
+    }
+}
+
 /// Plane-wave reflection coefficient `Γ = (cos θ − ν)/(cos θ + ν)` (eq 7).
 /// The indeterminate hard-grazing case `cos θ = ν = 0` returns the hard
 /// limit 1.
 pub fn plane_wave_reflection(cos_theta: f64, admittance: Complex64) -> Complex64 {
     let den = cos_theta + admittance;
-    if den.norm() == 0.0 {
+    if is_zero(den) {
         return Complex64::new(1.0, 0.0);
     }
     (cos_theta - admittance) / den
@@ -241,7 +261,7 @@ pub fn numerical_distance(k_r2: f64, cos_theta: f64, admittance: Complex64) -> C
 /// the manual's switch to eq 11 at |τ| = 10) and eq (11) beyond, where the
 /// direct form would lose digits to cancellation.
 pub fn shape_function(tau: Complex64) -> Complex64 {
-    if tau.norm() >= ASYMPTOTIC_TAU {
+    if beyond_asymptotic(tau) {
         return shape_function_asymptotic(tau);
     }
     let i = Complex64::new(0.0, 1.0);
@@ -273,7 +293,7 @@ pub fn shape_function_asymptotic(tau: Complex64) -> Complex64 {
 /// Spherical-wave reflection coefficient `R e^{iα} = Γ + (1 − Γ) F(τ)`
 /// (eqs 6–9) for admittance `ν`, `cos θ` and `k r₂`. `ν = 0` gives exactly 1.
 pub fn spherical_reflection(cos_theta: f64, admittance: Complex64, k_r2: f64) -> Complex64 {
-    if admittance.norm() == 0.0 {
+    if is_zero(admittance) {
         return Complex64::new(1.0, 0.0);
     }
     let gamma = plane_wave_reflection(cos_theta, admittance);
@@ -846,6 +866,42 @@ mod tests {
             (j, e),
             (1, soft.subband_factor_for(0.0, &geos[1], c).unwrap_err())
         );
+    }
+
+    /// The `hypot`-free tests decide as |z| itself does, at the switch and
+    /// for zeros, NaN, infinities and overflowing |τ|².
+    #[test]
+    fn norm_tests_decide_as_the_norm() {
+        let nan = f64::NAN;
+        let inf = f64::INFINITY;
+        for z in [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (0.0, 1e-310),
+            (nan, 0.0),
+            (inf, nan),
+            (1.0, -2.0),
+        ] {
+            let z = Complex64::new(z.0, z.1);
+            assert_eq!(is_zero(z), z.norm() == 0.0, "{z}");
+        }
+        let a = ASYMPTOTIC_TAU;
+        let on = a / 2f64.sqrt();
+        for z in [
+            (a, 0.0),
+            (a * (1.0 - 1e-16), 0.0),
+            (on, on),
+            (on * (1.0 - 1e-15), on),
+            (0.7 * a, 0.7 * a),
+            (1.5 * a, 0.1),
+            (1e200, 1e200),
+            (nan, 1.0),
+            (inf, 0.0),
+            (3.0, 4.0),
+        ] {
+            let z = Complex64::new(z.0, z.1);
+            assert_eq!(beyond_asymptotic(z), z.norm() >= a, "{z}");
+        }
     }
 
     #[test]
