@@ -14,6 +14,7 @@
 
 use crate::ground::{GroundEffect, ReflectionGeometry, Surface};
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
 
 const MAX_POINTS: usize = 4096;
@@ -25,7 +26,7 @@ enum Slot {
 }
 
 struct Memo {
-    slots: Mutex<HashMap<Vec<u64>, Slot>>,
+    slots: Mutex<Slots>,
     /// Signalled when a pending slot is fulfilled or released.
     settled: Condvar,
 }
@@ -33,16 +34,64 @@ struct Memo {
 fn memo() -> &'static Memo {
     static MEMO: OnceLock<Memo> = OnceLock::new();
     MEMO.get_or_init(|| Memo {
-        slots: Mutex::new(HashMap::new()),
+        slots: Mutex::new(Slots::default()),
         settled: Condvar::new(),
     })
 }
 
 /// The slots, or None when a panic poisoned them (the memo is then
 /// bypassed: every run computes its own points).
-fn slots() -> Option<MutexGuard<'static, HashMap<Vec<u64>, Slot>>> {
+fn slots() -> Option<MutexGuard<'static, Slots>> {
     memo().slots.lock().ok()
 }
+
+/// A point's key: the bits, and their hash computed once (a key is looked
+/// up several times, and SipHash over its ~130 words cost more than the
+/// lookups).
+#[derive(Clone, PartialEq, Eq)]
+pub struct Key {
+    hash: u64,
+    bits: Vec<u64>,
+}
+
+impl Key {
+    pub fn new(bits: Vec<u64>) -> Key {
+        // FxHash's step per word, then MurmurHash3's finaliser.
+        let mut h = bits.iter().fold(0u64, |h, x| {
+            (h.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95)
+        });
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        Key { hash: h, bits }
+    }
+}
+
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(self.hash);
+    }
+}
+
+/// The hasher of [`Key`]s: their hash as it is.
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(*b);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = x;
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type Slots = HashMap<Key, Slot, BuildHasherDefault<KeyHasher>>;
 
 /// Every field, destructured: a field added to either struct must be
 /// added to the key (or this does not compile).
@@ -88,7 +137,7 @@ pub enum Claim {
     /// This caller's to compute and [`Pending::fulfil`].
     Mine(Pending),
     /// Another caller is computing it ([`wait`] for it): the key back.
-    Theirs(Vec<u64>),
+    Theirs(Key),
     /// The memo is full (or unusable): compute without it.
     Bypass,
 }
@@ -96,7 +145,7 @@ pub enum Claim {
 /// A claimed point; released (removed, waiters woken) when dropped
 /// unfulfilled.
 pub struct Pending {
-    key: Option<Vec<u64>>,
+    key: Option<Key>,
 }
 
 impl Pending {
@@ -125,7 +174,7 @@ impl Drop for Pending {
 }
 
 /// Claim `key` unless it is computed or claimed already.
-pub fn claim(key: Vec<u64>) -> Claim {
+pub fn claim(key: Key) -> Claim {
     let Some(mut m) = slots() else {
         return Claim::Bypass;
     };
@@ -142,7 +191,7 @@ pub fn claim(key: Vec<u64>) -> Claim {
 
 /// The factors of `key`, waiting while another caller computes them; None
 /// when no one has them (never claimed, or released unfulfilled).
-pub fn wait(key: &[u64]) -> Option<Arc<Vec<f64>>> {
+pub fn wait(key: &Key) -> Option<Arc<Vec<f64>>> {
     let mut m = slots()?;
     loop {
         match m.get(key) {
@@ -155,7 +204,7 @@ pub fn wait(key: &[u64]) -> Option<Arc<Vec<f64>>> {
 
 /// Keep factors computed without a claim (while there is room and no one
 /// has them).
-pub fn insert(key: Vec<u64>, factors: Arc<Vec<f64>>) {
+pub fn insert(key: Key, factors: Arc<Vec<f64>>) {
     if let Some(mut m) = slots() {
         if m.len() < MAX_POINTS && !m.contains_key(&key) {
             m.insert(key, Slot::Ready(factors));
@@ -168,7 +217,7 @@ pub enum Shared {
     /// Computed here or found computed.
     Have(Arc<Vec<f64>>),
     /// Claimed by another run: [`wait`] for this key.
-    Theirs(Vec<u64>),
+    Theirs(Key),
     /// Left to the caller (no geometry, an error, a full memo): computed
     /// and reported where the point is reached.
     Compute,
@@ -183,10 +232,10 @@ pub struct PointGround {
 }
 
 /// The memo key of a point: [`key`] and the subband frequencies.
-pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_hz: &[f64]) -> Vec<u64> {
+pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_hz: &[f64]) -> Key {
     let mut k = key(&pg.ground, geo, pg.sound_speed_m_s);
     k.extend(frequencies_hz.iter().map(|f| f.to_bits()));
-    k
+    Key::new(k)
 }
 
 /// Claim and compute every point of `points` no one has claimed, in order
@@ -221,8 +270,8 @@ mod tests {
 
     /// Keys no path point has (the memo is the process's): a tag the real
     /// keys never start with.
-    fn test_key(n: u64) -> Vec<u64> {
-        vec![u64::MAX, n]
+    fn test_key(n: u64) -> Key {
+        Key::new(vec![u64::MAX, n])
     }
 
     #[test]
