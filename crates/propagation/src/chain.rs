@@ -78,10 +78,15 @@ pub fn propagation_inputs(ctx: &Context) -> Result<Propagation> {
     } else {
         None
     };
+    // The tables are read in parallel (the whole aircraft's run has four
+    // of 85 000 rows); the first error in the inputs' order is reported.
+    use rayon::prelude::*;
     let sources: Vec<SourceTable> = ctx
         .inputs("source")?
-        .iter()
+        .par_iter()
         .map(|(_, t)| SourceTable::from_table(t))
+        .collect::<Vec<_>>()
+        .into_iter()
         .collect::<Result<_>>()?;
     settings.source_radius_m = resolve_source_radius(&sources, p)?;
     Ok(Propagation {
