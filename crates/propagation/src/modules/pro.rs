@@ -418,8 +418,14 @@ impl Module for Pro {
             })
             .collect();
         let bands = &sources[0].bands;
-        let (mut on, mut t, mut b, mut f, mut l) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let n = points.iter().map(Vec::len).sum::<usize>() * bands.len();
+        let (mut on, mut t, mut b, mut f, mut l) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         let mut dropped = 0;
         for (k, res) in results.into_iter().enumerate() {
             let (spectra, d) = res?;
