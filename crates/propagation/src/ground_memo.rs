@@ -1,6 +1,8 @@
 //! Ground-effect factors of a path point by the bits of everything they
-//! depend on (ground, geometry, sound speed, subband frequencies), kept for
-//! the process: the PRO runs of an aircraft's components share the points.
+//! depend on (ground, geometry, sound speed, subband frequencies), and its
+//! absorption factors (eq 14) by theirs (the path averages ᾱ, the path
+//! length, the run's subband weights), kept for the process: the PRO runs
+//! of an aircraft's components share the points.
 //! A hit is exactly the value the evaluation gives; the memo stops growing
 //! at `MAX_POINTS`, which only costs recomputation.
 //!
@@ -238,30 +240,71 @@ pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_hz: &[f
     Key::new(k)
 }
 
-/// Claim and compute every point of `points` no one has claimed, in order
+/// Claim and compute every key of `keys` no one has claimed, in order
 /// (runs on the same geometry then take turns), and note the rest.
-/// `factors` evaluates a point (the caller's evaluator for its state).
-pub fn share<F>(points: &[PointGround], frequencies_hz: &[f64], mut factors: F) -> Vec<Shared>
+/// `compute(i)` evaluates the i-th (None: an error, left to the caller;
+/// a key None: nothing to share).
+pub fn share<F>(keys: Vec<Option<Key>>, mut compute: F) -> Vec<Shared>
 where
-    F: FnMut(&PointGround, &ReflectionGeometry) -> Option<Vec<f64>>,
+    F: FnMut(usize) -> Option<Vec<f64>>,
 {
-    points
-        .iter()
-        .map(|pg| {
-            let Ok(geo) = &pg.geometry else {
+    keys.into_iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let Some(k) = k else {
                 return Shared::Compute;
             };
-            match claim(point_key(pg, geo, frequencies_hz)) {
+            match claim(k) {
                 Claim::Ready(v) => Shared::Have(v),
                 Claim::Theirs(k) => Shared::Theirs(k),
                 Claim::Bypass => Shared::Compute,
                 // An error releases the claim (dropped unfulfilled).
-                Claim::Mine(p) => {
-                    factors(pg, geo).map_or(Shared::Compute, |v| Shared::Have(p.fulfil(v)))
-                }
+                Claim::Mine(p) => compute(i).map_or(Shared::Compute, |v| Shared::Have(p.fulfil(v))),
             }
         })
         .collect()
+}
+
+/// A point's shared factors (waiting for another run's); else None, with
+/// the key to keep the caller's own under when another run gave up.
+pub fn take(shared: Option<Shared>) -> (Option<Arc<Vec<f64>>>, Option<Key>) {
+    match shared {
+        Some(Shared::Have(v)) => (Some(v), None),
+        Some(Shared::Theirs(k)) => (wait(&k), Some(k)),
+        _ => (None, None),
+    }
+}
+
+/// First word of absorption keys (ground keys start with their surface's
+/// tag, 0 or 1).
+const ABSORPTION: u64 = 2;
+
+/// A number for a run's words (the same words, the same number, for the
+/// process): what a key needs of settings too long to repeat in each.
+pub fn intern(words: Vec<u64>) -> u64 {
+    static SEEN: Mutex<Vec<Vec<u64>>> = Mutex::new(Vec::new());
+    let mut seen = SEEN.lock().unwrap_or_else(|e| e.into_inner());
+    match seen.iter().position(|w| *w == words) {
+        Some(i) => i as u64,
+        None => {
+            seen.push(words);
+            seen.len() as u64 - 1
+        }
+    }
+}
+
+/// The key of a point's absorption factors (eq 14 per subband): the run's
+/// interned subband weights, the path length r − r_s and the path
+/// averages ᾱ by table band, everything the factors depend on.
+pub fn absorption_key(weights_id: u64, path_m: f64, path_alpha: &[f64]) -> Key {
+    let mut k = vec![
+        ABSORPTION,
+        weights_id,
+        path_m.to_bits(),
+        path_alpha.len() as u64,
+    ];
+    k.extend(path_alpha.iter().map(|a| a.to_bits()));
+    Key::new(k)
 }
 
 #[cfg(test)]
@@ -326,6 +369,19 @@ mod tests {
         assert!(matches!(claim(k), Claim::Mine(_)));
     }
 
+    #[test]
+    fn interned_words_and_absorption_keys() {
+        let (a, b) = (vec![7, 1, 2], vec![7, 1, 3]);
+        let (ia, ib) = (intern(a.clone()), intern(b));
+        assert_ne!(ia, ib);
+        assert_eq!(intern(a), ia);
+        let k = absorption_key(ia, 100.0, &[1e-3, 2e-3]);
+        assert!(k == absorption_key(ia, 100.0, &[1e-3, 2e-3]));
+        assert!(k != absorption_key(ib, 100.0, &[1e-3, 2e-3]));
+        assert!(k != absorption_key(ia, 100.0, &[1e-3, 2.000_000_000_000_001e-3]));
+        assert!(k != absorption_key(ia, 100.0, &[1e-3]));
+    }
+
     /// Two callers sharing their points compute each point once between
     /// them, and both end with every point's value.
     #[test]
@@ -343,18 +399,21 @@ mod tests {
         let freqs = [100.0, 200.0];
         let computed = std::sync::atomic::AtomicUsize::new(0);
         let run = || {
-            let shared = share(&points, &freqs, |_, geo| {
+            let keys = points
+                .iter()
+                .map(|pg| Some(point_key(pg, pg.geometry.as_ref().unwrap(), &freqs)))
+                .collect();
+            let shared = share(keys, |i| {
                 computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 std::thread::sleep(std::time::Duration::from_micros(200));
-                Some(vec![geo.r_direct_m])
+                Some(vec![points[i].geometry.as_ref().unwrap().r_direct_m])
             });
             shared
                 .into_iter()
                 .zip(&points)
-                .map(|(s, pg)| match s {
-                    Shared::Have(v) => v[0],
-                    Shared::Theirs(k) => wait(&k).expect("the other caller fulfils")[0],
-                    Shared::Compute => pg.geometry.as_ref().unwrap().r_direct_m,
+                .map(|(s, pg)| match take(Some(s)) {
+                    (Some(v), _) => v[0],
+                    (None, _) => pg.geometry.as_ref().unwrap().r_direct_m,
                 })
                 .collect::<Vec<f64>>()
         };

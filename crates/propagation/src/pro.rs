@@ -437,7 +437,15 @@ pub fn received_spectra_shielded(
             .iter()
             .map(|p| point_ground(p, atm, s, &mut obs_memo))
             .collect();
-        ground_memo::share(&pgs, &subband_hz, |pg, geo| {
+        let keys = pgs
+            .iter()
+            .map(|pg| {
+                let geo = pg.geometry.as_ref().ok()?;
+                Some(ground_memo::point_key(pg, geo, &subband_hz))
+            })
+            .collect();
+        ground_memo::share(keys, |i| {
+            let (pg, geo) = (&pgs[i], pgs[i].geometry.as_ref().ok()?);
             let e = evaluator_for(&mut evaluator, &pg.ground, pg.sound_speed_m_s, &subband_hz);
             let mut g = Vec::with_capacity(subband_hz.len());
             e.factors(geo, &mut g).ok()?;
@@ -447,8 +455,36 @@ pub fn received_spectra_shielded(
         Vec::new()
     }
     .into_iter();
+    // Eq (14)'s factors likewise (not the footprint's vectorised form).
+    let mut shared_abs = match absorption {
+        Some(abs) if s.effects.absorption && !s.use_cache => {
+            let words = alpha_weights
+                .iter()
+                .flat_map(|&(i0, w)| [i0 as u64, w.to_bits()])
+                .collect();
+            let id = ground_memo::intern(words);
+            let mut paths = Vec::with_capacity(points.len());
+            let keys = points
+                .iter()
+                .map(|p| {
+                    let mut pa = Vec::new();
+                    let path = absorption_path(p, s, abs, &mut pa);
+                    let k = ground_memo::absorption_key(id, path, &pa);
+                    paths.push((path, pa));
+                    Some(k)
+                })
+                .collect();
+            ground_memo::share(keys, |i| {
+                let mut a = Vec::with_capacity(alpha_weights.len());
+                absorption_factors(&paths[i].1, &alpha_weights, paths[i].0, &mut a);
+                Some(a)
+            })
+        }
+        _ => Vec::new(),
+    }
+    .into_iter();
     for p in points {
-        let pre = shared.next();
+        let (pre, pre_abs) = (shared.next(), shared_abs.next());
         total.iter_mut().for_each(|x| *x = 0.0);
         for t in sources {
             t.at(
@@ -495,19 +531,19 @@ pub fn received_spectra_shielded(
             let abs = absorption.ok_or_else(|| {
                 Error::input("PRO: absorption is on but no absorption table is bound")
             })?;
-            abs.path_average(h, z_s, &mut path_alpha);
-            let path = (r - s.source_radius_m).max(0.0);
-            // ln ᾱ per table band once; each subband then costs two exp.
-            ln_alpha.clear();
-            ln_alpha.extend(path_alpha.iter().map(|a| {
-                if *a > 0.0 {
-                    a.ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }));
-            let k_att = -path * std::f64::consts::LN_10 / 10.0;
             if s.use_cache {
+                abs.path_average(h, z_s, &mut path_alpha);
+                let path = (r - s.source_radius_m).max(0.0);
+                // ln ᾱ per table band once; each subband then costs two exp.
+                ln_alpha.clear();
+                ln_alpha.extend(path_alpha.iter().map(|a| {
+                    if *a > 0.0 {
+                        a.ln()
+                    } else {
+                        f64::NEG_INFINITY
+                    }
+                }));
+                let k_att = -path * std::f64::consts::LN_10 / 10.0;
                 // The footprint's form: the same α and eq (14), the
                 // exponentials four at a time (crate::vmath).
                 att.clear();
@@ -541,20 +577,24 @@ pub fn received_spectra_shielded(
                 for (x, a) in sub.iter_mut().zip(&att) {
                     *x *= a; // eq (14)
                 }
-            }
-            for (j, &(i0, w)) in alpha_weights.iter().enumerate().filter(|_| !s.use_cache) {
-                let (a0, a1) = (
-                    path_alpha[i0],
-                    path_alpha[(i0 + 1).min(path_alpha.len() - 1)],
-                );
-                let alpha = if w == 0.0 {
-                    a0
-                } else if a0 > 0.0 && a1 > 0.0 {
-                    (ln_alpha[i0] + w * (ln_alpha[i0 + 1] - ln_alpha[i0])).exp()
-                } else {
-                    a0 + w * (a1 - a0)
+            } else {
+                let (have, key) = ground_memo::take(pre_abs);
+                let att = match have {
+                    Some(a) => a,
+                    None => {
+                        let path = absorption_path(p, s, abs, &mut path_alpha);
+                        let mut a = Vec::with_capacity(alpha_weights.len());
+                        absorption_factors(&path_alpha, &alpha_weights, path, &mut a);
+                        let a = std::sync::Arc::new(a);
+                        if let Some(k) = key {
+                            ground_memo::insert(k, a.clone());
+                        }
+                        a
+                    }
                 };
-                sub[j] *= (k_att * alpha).exp(); // eq (14)
+                for (x, a) in sub.iter_mut().zip(att.iter()) {
+                    *x *= a; // eq (14)
+                }
             }
         }
         if s.effects.ground {
@@ -612,6 +652,49 @@ pub fn received_spectra_shielded(
         out.push(spectrum);
     }
     Ok(out)
+}
+
+/// A point's path averages ᾱ by table band (eq 13) into `path_alpha`, and
+/// its path length r − r_s (eq 14).
+fn absorption_path(
+    p: &PathPoint,
+    s: &ProSettings,
+    abs: &AbsorptionTable,
+    path_alpha: &mut Vec<f64>,
+) -> f64 {
+    let (r, h) = (p.distance_m, p.observer_height_m);
+    let gamma = p.elevation_deg.to_radians();
+    let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
+    abs.path_average(h, z_s, path_alpha);
+    (r - s.source_radius_m).max(0.0)
+}
+
+/// Eq (14)'s factor of each subband, exp(−ᾱ (r − r_s) ln 10/10), with ᾱ
+/// at each subband from the path averages by table band (`weights`: the
+/// subband's lower table band and weight in ln f; ln ᾱ interpolated,
+/// ᾱ where a value is zero).
+fn absorption_factors(path_alpha: &[f64], weights: &[(usize, f64)], path: f64, out: &mut Vec<f64>) {
+    // ln ᾱ per table band once; each subband then costs two exp.
+    let ln_alpha: Vec<f64> = path_alpha
+        .iter()
+        .map(|a| if *a > 0.0 { a.ln() } else { f64::NEG_INFINITY })
+        .collect();
+    let k_att = -path * std::f64::consts::LN_10 / 10.0;
+    out.clear();
+    for &(i0, w) in weights {
+        let (a0, a1) = (
+            path_alpha[i0],
+            path_alpha[(i0 + 1).min(path_alpha.len() - 1)],
+        );
+        let alpha = if w == 0.0 {
+            a0
+        } else if a0 > 0.0 && a1 > 0.0 {
+            (ln_alpha[i0] + w * (ln_alpha[i0 + 1] - ln_alpha[i0])).exp()
+        } else {
+            a0 + w * (a1 - a0)
+        };
+        out.push((k_att * alpha).exp());
+    }
 }
 
 /// The evaluator for the observer state (an observer's points share it,
