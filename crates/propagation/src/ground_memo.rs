@@ -48,8 +48,7 @@ fn slots() -> Option<MutexGuard<'static, Slots>> {
 }
 
 /// A point's key: the bits, and their hash computed once (a key is looked
-/// up several times, and SipHash over its ~130 words cost more than the
-/// lookups).
+/// up several times; SipHash per lookup cost more than the lookups).
 #[derive(Clone, PartialEq, Eq)]
 pub struct Key {
     hash: u64,
@@ -233,11 +232,20 @@ pub struct PointGround {
     pub geometry: Result<ReflectionGeometry, crate::ground::GroundError>,
 }
 
-/// The memo key of a point: [`key`] and the subband frequencies.
-pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_hz: &[f64]) -> Key {
+/// The memo key of a point: [`key`] and the number of the run's subband
+/// frequencies ([`frequencies_id`]).
+pub fn point_key(pg: &PointGround, geo: &ReflectionGeometry, frequencies_id: u64) -> Key {
     let mut k = key(&pg.ground, geo, pg.sound_speed_m_s);
-    k.extend(frequencies_hz.iter().map(|f| f.to_bits()));
+    k.push(frequencies_id);
     Key::new(k)
+}
+
+/// The number of a run's subband frequencies for [`point_key`] (by their
+/// bits, [`intern`]ed: a key holds the number, not the ~120 words).
+pub fn frequencies_id(frequencies_hz: &[f64]) -> u64 {
+    let mut words = vec![FREQUENCIES];
+    words.extend(frequencies_hz.iter().map(|f| f.to_bits()));
+    intern(words)
 }
 
 /// Claim and compute every key of `keys` no one has claimed, in order
@@ -278,6 +286,9 @@ pub fn take(shared: Option<Shared>) -> (Option<Arc<Vec<f64>>>, Option<Key>) {
 /// First word of absorption keys (ground keys start with their surface's
 /// tag, 0 or 1).
 const ABSORPTION: u64 = 2;
+/// First word of interned subband frequencies (the other interned words,
+/// absorption weights, start with a band index).
+const FREQUENCIES: u64 = u64::MAX - 1;
 
 /// A number for a run's words (the same words, the same number, for the
 /// process): what a key needs of settings too long to repeat in each.
@@ -401,7 +412,13 @@ mod tests {
         let run = || {
             let keys = points
                 .iter()
-                .map(|pg| Some(point_key(pg, pg.geometry.as_ref().unwrap(), &freqs)))
+                .map(|pg| {
+                    Some(point_key(
+                        pg,
+                        pg.geometry.as_ref().unwrap(),
+                        frequencies_id(&freqs),
+                    ))
+                })
                 .collect();
             let shared = share(keys, |i| {
                 computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);

@@ -437,11 +437,12 @@ pub fn received_spectra_shielded(
             .iter()
             .map(|p| point_ground(p, atm, s, &mut obs_memo))
             .collect();
+        let freqs = ground_memo::frequencies_id(&subband_hz);
         let keys = pgs
             .iter()
             .map(|pg| {
                 let geo = pg.geometry.as_ref().ok()?;
-                Some(ground_memo::point_key(pg, geo, &subband_hz))
+                Some(ground_memo::point_key(pg, geo, freqs))
             })
             .collect();
         ground_memo::share(keys, |i| {
