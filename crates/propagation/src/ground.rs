@@ -651,85 +651,6 @@ impl GroundEffect {
     }
 }
 
-/// Eq (18) at a run's fixed subband frequencies, for one ground and sound
-/// speed: [`GroundEffect::subband_factor_for`] at each frequency, bit for
-/// bit (the same operations in the same order), with what does not depend
-/// on the point done once: η and the admittance (eqs 13–14, two `powf`
-/// per frequency), 2πf/c and ε; and what does not depend on the
-/// frequency (the point's checks, cos θ) once per point.
-#[derive(Debug, Clone)]
-pub struct SubbandFactors {
-    ground: GroundEffect,
-    sound_speed_m_s: f64,
-    epsilon: f64,
-    frequencies_hz: Vec<f64>,
-    /// Per subband: 2πf/c, and ν or the error its evaluation gives.
-    wavenumber: Vec<f64>,
-    admittance: Vec<Result<Complex64, GroundError>>,
-}
-
-impl SubbandFactors {
-    pub fn new(ground: &GroundEffect, frequencies_hz: &[f64], sound_speed_m_s: f64) -> Self {
-        Self {
-            ground: *ground,
-            sound_speed_m_s,
-            epsilon: ground.epsilon(),
-            frequencies_hz: frequencies_hz.to_vec(),
-            wavenumber: frequencies_hz
-                .iter()
-                .map(|f| 2.0 * PI * f / sound_speed_m_s)
-                .collect(),
-            admittance: frequencies_hz
-                .iter()
-                .map(|f| ground.admittance(*f))
-                .collect(),
-        }
-    }
-
-    /// Whether this evaluates for `ground` and `sound_speed_m_s` (by bits).
-    pub fn is_for(&self, ground: &GroundEffect, sound_speed_m_s: f64) -> bool {
-        self.ground == *ground && self.sound_speed_m_s.to_bits() == sound_speed_m_s.to_bits()
-    }
-
-    pub fn frequencies_hz(&self) -> &[f64] {
-        &self.frequencies_hz
-    }
-
-    /// G of every subband at `geo` into `out`, or the first subband's
-    /// error (its index and the error `subband_factor_for` gives there).
-    pub fn factors(
-        &self,
-        geo: &ReflectionGeometry,
-        out: &mut Vec<f64>,
-    ) -> Result<(), (usize, GroundError)> {
-        out.clear();
-        let (r1, dr, c) = (geo.r_direct_m, geo.path_difference_m, self.sound_speed_m_s);
-        // factor_with_epsilon's checks, in its order: these two before the
-        // admittance, the rest after it.
-        let before = require_positive("r_direct_m", r1)
-            .and_then(|_| require_non_negative("path_difference_m", dr));
-        let r2 = r1 + dr;
-        let after = require_positive("r_reflected_m", r2)
-            .and_then(|_| require_positive("sound_speed_m_s", c))
-            .and_then(|_| cos_incidence(geo.incidence_angle_rad));
-        let hard = self.ground.surface == Surface::Hard;
-        for (j, (k, adm)) in self.wavenumber.iter().zip(&self.admittance).enumerate() {
-            let fail = |e: GroundError| (j, e);
-            before.clone().map_err(fail)?;
-            let adm = adm.clone().map_err(fail)?;
-            let cos_theta = after.clone().map_err(fail)?;
-            let k_dr = k * dr;
-            out.push(if hard {
-                hard_factor(k_dr, self.ground.incoherence, self.epsilon)
-            } else {
-                let q = spherical_reflection(cos_theta, adm, k * r2);
-                factor_from_reflection(q, k_dr, self.ground.incoherence, self.epsilon)
-            });
-        }
-        Ok(())
-    }
-}
-
 /// Direct and ground-reflected ray geometry over a flat ground plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReflectionGeometry {
@@ -820,53 +741,6 @@ pub fn reflection_geometry_from_elevation(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The run's evaluator gives `subband_factor_for`'s bits at every
-    /// subband, and its first error with the subband it arose at.
-    #[test]
-    fn subband_factors_are_subband_factor_for() {
-        let freqs: Vec<f64> = (0..40).map(|i| 40.0 * 1.17f64.powi(i)).collect();
-        let c = 345.1;
-        let geos = [
-            reflection_geometry_from_elevation(3783.2, -0.0003, 1.2192).unwrap(),
-            reflection_geometry_from_elevation(120.0, 0.4, 1.2).unwrap(),
-            reflection_geometry(300.0, 10.0, 0.0).unwrap(),
-            reflection_geometry(0.0, 1.2, 50.0).unwrap(),
-        ];
-        let soft = GroundEffect {
-            air_density_kg_m3: 1.18,
-            ..GroundEffect::default()
-        };
-        let mut out = Vec::new();
-        for g in [soft, GroundEffect::hard()] {
-            let ev = SubbandFactors::new(&g, &freqs, c);
-            assert!(ev.is_for(&g, c) && !ev.is_for(&g, 345.0));
-            for geo in &geos {
-                ev.factors(geo, &mut out).unwrap();
-                assert_eq!(out.len(), freqs.len());
-                for (f, x) in freqs.iter().zip(&out) {
-                    let want = g.subband_factor_for(*f, geo, c).unwrap();
-                    assert_eq!(x.to_bits(), want.to_bits(), "{f} Hz");
-                }
-            }
-        }
-        // A geometry error is the first subband's, an admittance error
-        // (here a frequency that is not positive) its own subband's.
-        let mut bad = geos[0];
-        bad.path_difference_m = -1.0;
-        let ev = SubbandFactors::new(&soft, &freqs, c);
-        let (j, e) = ev.factors(&bad, &mut out).unwrap_err();
-        assert_eq!(
-            (j, e),
-            (0, soft.subband_factor_for(freqs[0], &bad, c).unwrap_err())
-        );
-        let ev = SubbandFactors::new(&soft, &[100.0, 0.0, 200.0], c);
-        let (j, e) = ev.factors(&geos[1], &mut out).unwrap_err();
-        assert_eq!(
-            (j, e),
-            (1, soft.subband_factor_for(0.0, &geos[1], c).unwrap_err())
-        );
-    }
 
     /// The `hypot`-free tests decide as |z| itself does, at the switch and
     /// for zeros, NaN, infinities and overflowing |τ|².

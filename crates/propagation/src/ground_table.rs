@@ -315,6 +315,79 @@ impl GroundTable {
     }
 }
 
+/// Whether (kΔr, cos θ, η, kr₂) lies inside the GRA table's axes (an axis
+/// with one entry covers everything, as for a hard surface).
+fn table_covers(tab: &GroundTable, x: &[f64; 4]) -> bool {
+    let ax = &tab.axes;
+    [&ax.k_dr, &ax.cos_theta, &ax.eta, &ax.k_r2]
+        .iter()
+        .zip(x)
+        .all(|(a, v)| a.len() == 1 || (*v >= a[0] && *v <= a[a.len() - 1]))
+}
+
+/// Eq (21) with the GRA table (`ground_method = "table"`) or the
+/// reflection cache (`"cache"`), eq (18) directly where neither applies;
+/// an error with the subband frequency it arose at.
+pub(crate) fn ground_by_table_or_cache(
+    sub: &mut [f64],
+    g_cached: &mut Vec<f64>,
+    subband_hz: &[f64],
+    geo: &crate::ground::ReflectionGeometry,
+    g_eff: &GroundEffect,
+    c: f64,
+    s: &crate::pro::ProSettings,
+) -> std::result::Result<(), (f64, crate::ground::GroundError)> {
+    // The cache's cell is found once per geometry, not per subband.
+    let cache = s.reflection_cache.as_deref().filter(|cache| {
+        cache.sound_speed_m_s == c && cache.ground.air_density_kg_m3 == g_eff.air_density_kg_m3
+    });
+    let hard_cache = cache.is_some_and(|ch| ch.ground.surface == Surface::Hard);
+    let cell = cache.filter(|_| !hard_cache).and_then(|ch| ch.locate(geo));
+    if let (Some(ch), Some(cl)) = (cache, &cell) {
+        // Every subband of the cell at once (vectorised).
+        ch.factors_in(cl, ch.ground.epsilon(), g_cached);
+        for (x, g) in sub.iter_mut().zip(g_cached.iter()) {
+            *x *= g; // eq (21)
+        }
+        return Ok(());
+    }
+    for (j, &f) in subband_hz.iter().enumerate() {
+        let cached = match cache {
+            Some(ch) if hard_cache => ch.factor(j, geo),
+            _ => None,
+        };
+        let g = match (&s.ground_table, cached) {
+            (_, Some(g)) => Ok(g),
+            (None, None) => g_eff.subband_factor_for(f, geo, c),
+            (Some(tab), None) => {
+                let k = 2.0 * std::f64::consts::PI * f / c;
+                let eta = if matches!(g_eff.surface, Surface::Hard) {
+                    0.0
+                } else {
+                    g_eff.eta(f).unwrap_or(0.0)
+                };
+                let x = [
+                    k * geo.path_difference_m,
+                    geo.cos_incidence,
+                    eta,
+                    k * geo.r_reflected_m,
+                ];
+                if table_covers(tab, &x) {
+                    tab.interpolate(x[0], x[1], x[2], x[3])
+                } else {
+                    // Outside the table's ranges (beyond N_d dips, past
+                    // θ_u, f or r out of range) the table would hold its
+                    // edge values: evaluate directly.
+                    g_eff.subband_factor_for(f, geo, c)
+                }
+            }
+        }
+        .map_err(|e| (f, e))?;
+        sub[j] *= g; // eq (21)
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

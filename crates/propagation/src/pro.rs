@@ -126,10 +126,9 @@ use atmosphere::Atmosphere;
 pub use crate::modules::pro::{component_name, pro_settings, PRO_PARAMS};
 pub use crate::source_range::{outside_policy, resolve_source_radius, tally_outside, OutsideStats};
 
-use crate::ground::{
-    reflection_geometry_from_elevation, GroundEffect, GroundTable, SubbandFactors, Surface,
-};
+use crate::ground::{reflection_geometry_from_elevation, GroundEffect, GroundTable};
 use crate::ground_memo;
+use crate::ground_memo::SubbandFactors;
 use crate::source_table::row_bands;
 use crate::source_table::unique_sorted;
 pub use crate::source_table::SourceTable;
@@ -332,16 +331,6 @@ pub(crate) fn alpha_position(bands: &[Band], f: f64, nominal: bool, arp866a: boo
     let i = anopp_core::grid::bracket_by(bands, fb, f).0;
     let (f0, f1) = (fb(&bands[i]), fb(&bands[i + 1]));
     (i, (f / f0).ln() / (f1 / f0).ln())
-}
-
-/// Whether (kΔr, cos θ, η, kr₂) lies inside the GRA table's axes (an axis
-/// with one entry covers everything, as for a hard surface).
-fn table_covers(tab: &GroundTable, x: &[f64; 4]) -> bool {
-    let ax = &tab.axes;
-    [&ax.k_dr, &ax.cos_theta, &ax.eta, &ax.k_r2]
-        .iter()
-        .zip(x)
-        .all(|(a, v)| a.len() == 1 || (*v >= a[0] && *v <= a[a.len() - 1]))
 }
 
 /// Received band spectra (Pa²) of one observer at each path point.
@@ -637,13 +626,21 @@ pub fn received_spectra_shielded(
                 };
                 sub.iter_mut().zip(g.iter()).for_each(|(x, g)| *x *= g); // eq (21)
             } else {
-                ground_by_table_or_cache(&mut sub, &mut g_cached, &subband_hz, &geo, &g_eff, c, s)
-                    .map_err(|(f, e)| {
-                        Error::run(format!(
-                            "PRO ground effect at t = {} s, {f:.1} Hz: {e}",
-                            p.reception_time_s
-                        ))
-                    })?;
+                crate::ground_table::ground_by_table_or_cache(
+                    &mut sub,
+                    &mut g_cached,
+                    &subband_hz,
+                    &geo,
+                    &g_eff,
+                    c,
+                    s,
+                )
+                .map_err(|(f, e)| {
+                    Error::run(format!(
+                        "PRO ground effect at t = {} s, {f:.1} Hz: {e}",
+                        p.reception_time_s
+                    ))
+                })?;
             }
         }
         // Eq (22): recombine.
@@ -747,69 +744,6 @@ fn observer_state(
             st
         }
     }
-}
-
-/// Eq (21) with the GRA table (`ground_method = "table"`) or the
-/// reflection cache (`"cache"`), eq (18) directly where neither applies;
-/// an error with the subband frequency it arose at.
-fn ground_by_table_or_cache(
-    sub: &mut [f64],
-    g_cached: &mut Vec<f64>,
-    subband_hz: &[f64],
-    geo: &crate::ground::ReflectionGeometry,
-    g_eff: &GroundEffect,
-    c: f64,
-    s: &ProSettings,
-) -> std::result::Result<(), (f64, crate::ground::GroundError)> {
-    // The cache's cell is found once per geometry, not per subband.
-    let cache = s.reflection_cache.as_deref().filter(|cache| {
-        cache.sound_speed_m_s == c && cache.ground.air_density_kg_m3 == g_eff.air_density_kg_m3
-    });
-    let hard_cache = cache.is_some_and(|ch| ch.ground.surface == Surface::Hard);
-    let cell = cache.filter(|_| !hard_cache).and_then(|ch| ch.locate(geo));
-    if let (Some(ch), Some(cl)) = (cache, &cell) {
-        // Every subband of the cell at once (vectorised).
-        ch.factors_in(cl, ch.ground.epsilon(), g_cached);
-        for (x, g) in sub.iter_mut().zip(g_cached.iter()) {
-            *x *= g; // eq (21)
-        }
-        return Ok(());
-    }
-    for (j, &f) in subband_hz.iter().enumerate() {
-        let cached = match cache {
-            Some(ch) if hard_cache => ch.factor(j, geo),
-            _ => None,
-        };
-        let g = match (&s.ground_table, cached) {
-            (_, Some(g)) => Ok(g),
-            (None, None) => g_eff.subband_factor_for(f, geo, c),
-            (Some(tab), None) => {
-                let k = 2.0 * std::f64::consts::PI * f / c;
-                let eta = if matches!(g_eff.surface, Surface::Hard) {
-                    0.0
-                } else {
-                    g_eff.eta(f).unwrap_or(0.0)
-                };
-                let x = [
-                    k * geo.path_difference_m,
-                    geo.cos_incidence,
-                    eta,
-                    k * geo.r_reflected_m,
-                ];
-                if table_covers(tab, &x) {
-                    tab.interpolate(x[0], x[1], x[2], x[3])
-                } else {
-                    // Outside the table's ranges (beyond N_d dips, past
-                    // θ_u, f or r out of range) the table would hold its
-                    // edge values: evaluate directly.
-                    g_eff.subband_factor_for(f, geo, c)
-                }
-            }
-        }
-        .map_err(|e| (f, e))?;
-        sub[j] *= g; // eq (21)
-    }
-    Ok(())
 }
 
 #[cfg(test)]
