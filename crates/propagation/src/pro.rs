@@ -126,8 +126,9 @@ use atmosphere::Atmosphere;
 pub use crate::modules::pro::{component_name, pro_settings, PRO_PARAMS};
 pub use crate::source_range::{outside_policy, resolve_source_radius, tally_outside, OutsideStats};
 
-use crate::ground::{reflection_geometry_from_elevation, GroundEffect, GroundTable, Surface};
+use crate::ground::{reflection_geometry_from_elevation, GroundEffect, GroundTable};
 use crate::ground_memo;
+use crate::ground_memo::SubbandFactors;
 use crate::source_table::row_bands;
 use crate::source_table::unique_sorted;
 pub use crate::source_table::SourceTable;
@@ -332,16 +333,6 @@ pub(crate) fn alpha_position(bands: &[Band], f: f64, nominal: bool, arp866a: boo
     (i, (f / f0).ln() / (f1 / f0).ln())
 }
 
-/// Whether (kΔr, cos θ, η, kr₂) lies inside the GRA table's axes (an axis
-/// with one entry covers everything, as for a hard surface).
-fn table_covers(tab: &GroundTable, x: &[f64; 4]) -> bool {
-    let ax = &tab.axes;
-    [&ax.k_dr, &ax.cos_theta, &ax.eta, &ax.k_r2]
-        .iter()
-        .zip(x)
-        .all(|(a, v)| a.len() == 1 || (*v >= a[0] && *v <= a[a.len() - 1]))
-}
-
 /// Received band spectra (Pa²) of one observer at each path point.
 pub fn received_spectra(
     sources: &[SourceTable],
@@ -420,7 +411,70 @@ pub fn received_spectra_shielded(
     };
     let (mut ln_alpha, mut g_cached, mut att) = (Vec::new(), Vec::new(), Vec::new());
     let mut obs_memo: Option<(f64, atmosphere::AmbientState)> = None;
+    // Direct evaluation of eq (18): the subband frequencies and the
+    // evaluator for the observer's state are the run's; the points'
+    // factors are claimed and computed first, shared with any PRO run on
+    // the same geometry at the same time (ground_memo).
+    let direct = s.effects.ground && s.ground_table.is_none() && s.reflection_cache.is_none();
+    let subband_hz: Vec<f64> = bands
+        .iter()
+        .flat_map(|band| (0..nb).map(move |hh| fc(band) * subband_w.powi(hh as i32 - m)))
+        .collect();
+    let mut evaluator: Option<SubbandFactors> = None;
+    let mut shared = if direct {
+        let pgs: Vec<ground_memo::PointGround> = points
+            .iter()
+            .map(|p| point_ground(p, atm, s, &mut obs_memo))
+            .collect();
+        let freqs = ground_memo::frequencies_id(&subband_hz);
+        let keys = pgs
+            .iter()
+            .map(|pg| {
+                let geo = pg.geometry.as_ref().ok()?;
+                Some(ground_memo::point_key(pg, geo, freqs))
+            })
+            .collect();
+        ground_memo::share(keys, |i| {
+            let (pg, geo) = (&pgs[i], pgs[i].geometry.as_ref().ok()?);
+            let e = evaluator_for(&mut evaluator, &pg.ground, pg.sound_speed_m_s, &subband_hz);
+            let mut g = Vec::with_capacity(subband_hz.len());
+            e.factors(geo, &mut g).ok()?;
+            Some(g)
+        })
+    } else {
+        Vec::new()
+    }
+    .into_iter();
+    // Eq (14)'s factors likewise (not the footprint's vectorised form).
+    let mut shared_abs = match absorption {
+        Some(abs) if s.effects.absorption && !s.use_cache => {
+            let words = alpha_weights
+                .iter()
+                .flat_map(|&(i0, w)| [i0 as u64, w.to_bits()])
+                .collect();
+            let id = ground_memo::intern(words);
+            let mut paths = Vec::with_capacity(points.len());
+            let keys = points
+                .iter()
+                .map(|p| {
+                    let mut pa = Vec::new();
+                    let path = absorption_path(p, s, abs, &mut pa);
+                    let k = ground_memo::absorption_key(id, path, &pa);
+                    paths.push((path, pa));
+                    Some(k)
+                })
+                .collect();
+            ground_memo::share(keys, |i| {
+                let mut a = Vec::with_capacity(alpha_weights.len());
+                absorption_factors(&paths[i].1, &alpha_weights, paths[i].0, &mut a);
+                Some(a)
+            })
+        }
+        _ => Vec::new(),
+    }
+    .into_iter();
     for p in points {
+        let (pre, pre_abs) = (shared.next(), shared_abs.next());
         total.iter_mut().for_each(|x| *x = 0.0);
         for t in sources {
             t.at(
@@ -442,14 +496,7 @@ pub fn received_spectra_shielded(
         let gamma = p.elevation_deg.to_radians();
         let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
                                                   // An observer's points share its height: its state is looked up once.
-        let obs = match obs_memo {
-            Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
-            _ => {
-                let st = atm.at_altitude(ground_alt + h);
-                obs_memo = Some((h, st));
-                st
-            }
-        };
+        let obs = observer_state(atm, h, &mut obs_memo);
         let src = atm.at_altitude(ground_alt + z_s);
         // Eq (2): spreading and impedance.
         let spread =
@@ -474,19 +521,19 @@ pub fn received_spectra_shielded(
             let abs = absorption.ok_or_else(|| {
                 Error::input("PRO: absorption is on but no absorption table is bound")
             })?;
-            abs.path_average(h, z_s, &mut path_alpha);
-            let path = (r - s.source_radius_m).max(0.0);
-            // ln ᾱ per table band once; each subband then costs two exp.
-            ln_alpha.clear();
-            ln_alpha.extend(path_alpha.iter().map(|a| {
-                if *a > 0.0 {
-                    a.ln()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            }));
-            let k_att = -path * std::f64::consts::LN_10 / 10.0;
             if s.use_cache {
+                abs.path_average(h, z_s, &mut path_alpha);
+                let path = (r - s.source_radius_m).max(0.0);
+                // ln ᾱ per table band once; each subband then costs two exp.
+                ln_alpha.clear();
+                ln_alpha.extend(path_alpha.iter().map(|a| {
+                    if *a > 0.0 {
+                        a.ln()
+                    } else {
+                        f64::NEG_INFINITY
+                    }
+                }));
+                let k_att = -path * std::f64::consts::LN_10 / 10.0;
                 // The footprint's form: the same α and eq (14), the
                 // exponentials four at a time (crate::vmath).
                 att.clear();
@@ -520,20 +567,24 @@ pub fn received_spectra_shielded(
                 for (x, a) in sub.iter_mut().zip(&att) {
                     *x *= a; // eq (14)
                 }
-            }
-            for (j, &(i0, w)) in alpha_weights.iter().enumerate().filter(|_| !s.use_cache) {
-                let (a0, a1) = (
-                    path_alpha[i0],
-                    path_alpha[(i0 + 1).min(path_alpha.len() - 1)],
-                );
-                let alpha = if w == 0.0 {
-                    a0
-                } else if a0 > 0.0 && a1 > 0.0 {
-                    (ln_alpha[i0] + w * (ln_alpha[i0 + 1] - ln_alpha[i0])).exp()
-                } else {
-                    a0 + w * (a1 - a0)
+            } else {
+                let (have, key) = ground_memo::take(pre_abs);
+                let att = match have {
+                    Some(a) => a,
+                    None => {
+                        let path = absorption_path(p, s, abs, &mut path_alpha);
+                        let mut a = Vec::with_capacity(alpha_weights.len());
+                        absorption_factors(&path_alpha, &alpha_weights, path, &mut a);
+                        let a = std::sync::Arc::new(a);
+                        if let Some(k) = key {
+                            ground_memo::insert(k, a.clone());
+                        }
+                        a
+                    }
                 };
-                sub[j] *= (k_att * alpha).exp(); // eq (14)
+                for (x, a) in sub.iter_mut().zip(att.iter()) {
+                    *x *= a; // eq (14)
+                }
             }
         }
         if s.effects.ground {
@@ -548,93 +599,48 @@ pub fn received_spectra_shielded(
             let mut g_eff = s.ground;
             g_eff.air_density_kg_m3 = obs.density_kg_m3;
             let c = obs.sound_speed_m_s;
-            // The cache's cell is found once per geometry, not per subband.
-            let cache = s.reflection_cache.as_deref().filter(|cache| {
-                cache.sound_speed_m_s == c
-                    && cache.ground.air_density_kg_m3 == g_eff.air_density_kg_m3
-            });
-            let hard_cache = cache.is_some_and(|ch| ch.ground.surface == Surface::Hard);
-            let cell = cache.filter(|_| !hard_cache).and_then(|ch| ch.locate(&geo));
-            let eps = cache.map_or(0.0, |ch| ch.ground.epsilon());
-            // Every subband of the cell at once (vectorised).
-            let all_cached = match (cache, &cell) {
-                (Some(ch), Some(cl)) if !hard_cache => {
-                    ch.factors_in(cl, eps, &mut g_cached);
-                    true
-                }
-                _ => false,
-            };
-            if all_cached {
-                for (x, g) in sub.iter_mut().zip(&g_cached) {
-                    *x *= g; // eq (21)
-                }
-            }
-            // Direct evaluation only: the factors of this point may have
-            // been computed by an earlier PRO run on the same geometry.
-            let direct = s.ground_table.is_none() && s.reflection_cache.is_none();
-            let memo_key = direct.then(|| {
-                let mut k = ground_memo::key(&g_eff, &geo, c);
-                for band in bands {
-                    for hh in 0..nb {
-                        k.push((fc(band) * subband_w.powi(hh as i32 - m)).to_bits());
-                    }
-                }
-                k
-            });
-            let hit = memo_key.as_ref().and_then(ground_memo::get);
-            if let Some(g) = &hit {
-                sub.iter_mut().zip(g.iter()).for_each(|(x, g)| *x *= g); // eq (21)
-            }
-            let mut computed = Vec::new();
-            for (i, band) in bands
-                .iter()
-                .enumerate()
-                .filter(|_| hit.is_none() && !all_cached)
-            {
-                for hh in 0..nb {
-                    let f = fc(band) * subband_w.powi(hh as i32 - m);
-                    let cached = match cache {
-                        Some(ch) if hard_cache => ch.factor(i * nb + hh, &geo),
-                        _ => None,
-                    };
-                    let g = match (&s.ground_table, cached) {
-                        (_, Some(g)) => Ok(g),
-                        (None, None) => g_eff.subband_factor_for(f, &geo, c),
-                        (Some(tab), None) => {
-                            let k = 2.0 * std::f64::consts::PI * f / c;
-                            let eta = if matches!(g_eff.surface, Surface::Hard) {
-                                0.0
-                            } else {
-                                g_eff.eta(f).unwrap_or(0.0)
-                            };
-                            let x = [
-                                k * geo.path_difference_m,
-                                geo.cos_incidence,
-                                eta,
-                                k * geo.r_reflected_m,
-                            ];
-                            if table_covers(tab, &x) {
-                                tab.interpolate(x[0], x[1], x[2], x[3])
-                            } else {
-                                // Outside the table's ranges (beyond N_d dips,
-                                // past θ_u, f or r out of range) the table would
-                                // hold its edge values: evaluate directly.
-                                g_eff.subband_factor_for(f, &geo, c)
-                            }
+            if direct {
+                let (have, key) = match pre {
+                    Some(ground_memo::Shared::Have(g)) => (Some(g), None),
+                    Some(ground_memo::Shared::Theirs(k)) => (ground_memo::wait(&k), Some(k)),
+                    _ => (None, None),
+                };
+                let g = match have {
+                    Some(g) => g,
+                    None => {
+                        let mut g = Vec::with_capacity(subband_hz.len());
+                        evaluator_for(&mut evaluator, &g_eff, c, &subband_hz)
+                            .factors(&geo, &mut g)
+                            .map_err(|(j, e)| {
+                                Error::run(format!(
+                                    "PRO ground effect at t = {} s, {:.1} Hz: {e}",
+                                    p.reception_time_s, subband_hz[j]
+                                ))
+                            })?;
+                        let g = std::sync::Arc::new(g);
+                        if let Some(k) = key {
+                            ground_memo::insert(k, g.clone());
                         }
+                        g
                     }
-                    .map_err(|e| {
-                        Error::run(format!(
-                            "PRO ground effect at t = {} s, {f:.1} Hz: {e}",
-                            p.reception_time_s
-                        ))
-                    })?;
-                    sub[i * nb + hh] *= g; // eq (21)
-                    computed.push(g);
-                }
-            }
-            if let (Some(k), None) = (memo_key, hit) {
-                ground_memo::insert(k, computed);
+                };
+                sub.iter_mut().zip(g.iter()).for_each(|(x, g)| *x *= g); // eq (21)
+            } else {
+                crate::ground_table::ground_by_table_or_cache(
+                    &mut sub,
+                    &mut g_cached,
+                    &subband_hz,
+                    &geo,
+                    &g_eff,
+                    c,
+                    s,
+                )
+                .map_err(|(f, e)| {
+                    Error::run(format!(
+                        "PRO ground effect at t = {} s, {f:.1} Hz: {e}",
+                        p.reception_time_s
+                    ))
+                })?;
             }
         }
         // Eq (22): recombine.
@@ -644,6 +650,100 @@ pub fn received_spectra_shielded(
         out.push(spectrum);
     }
     Ok(out)
+}
+
+/// A point's path averages ᾱ by table band (eq 13) into `path_alpha`, and
+/// its path length r − r_s (eq 14).
+fn absorption_path(
+    p: &PathPoint,
+    s: &ProSettings,
+    abs: &AbsorptionTable,
+    path_alpha: &mut Vec<f64>,
+) -> f64 {
+    let (r, h) = (p.distance_m, p.observer_height_m);
+    let gamma = p.elevation_deg.to_radians();
+    let z_s = (r * gamma.sin() + h).max(0.0); // eq (4)
+    abs.path_average(h, z_s, path_alpha);
+    (r - s.source_radius_m).max(0.0)
+}
+
+/// Eq (14)'s factor of each subband, exp(−ᾱ (r − r_s) ln 10/10), with ᾱ
+/// at each subband from the path averages by table band (`weights`: the
+/// subband's lower table band and weight in ln f; ln ᾱ interpolated,
+/// ᾱ where a value is zero).
+fn absorption_factors(path_alpha: &[f64], weights: &[(usize, f64)], path: f64, out: &mut Vec<f64>) {
+    // ln ᾱ per table band once; each subband then costs two exp.
+    let ln_alpha: Vec<f64> = path_alpha
+        .iter()
+        .map(|a| if *a > 0.0 { a.ln() } else { f64::NEG_INFINITY })
+        .collect();
+    let k_att = -path * std::f64::consts::LN_10 / 10.0;
+    out.clear();
+    for &(i0, w) in weights {
+        let (a0, a1) = (
+            path_alpha[i0],
+            path_alpha[(i0 + 1).min(path_alpha.len() - 1)],
+        );
+        let alpha = if w == 0.0 {
+            a0
+        } else if a0 > 0.0 && a1 > 0.0 {
+            (ln_alpha[i0] + w * (ln_alpha[i0 + 1] - ln_alpha[i0])).exp()
+        } else {
+            a0 + w * (a1 - a0)
+        };
+        out.push((k_att * alpha).exp());
+    }
+}
+
+/// The evaluator for the observer state (an observer's points share it,
+/// so it is built once per observer).
+fn evaluator_for<'e>(
+    slot: &'e mut Option<SubbandFactors>,
+    g: &GroundEffect,
+    c: f64,
+    subband_hz: &[f64],
+) -> &'e SubbandFactors {
+    if slot.as_ref().is_some_and(|e| !e.is_for(g, c)) {
+        *slot = None;
+    }
+    slot.get_or_insert_with(|| SubbandFactors::new(g, subband_hz, c))
+}
+
+/// A point's ground, sound speed and reflection geometry, as the main loop
+/// of [`received_spectra_shielded`] takes them.
+fn point_ground(
+    p: &PathPoint,
+    atm: &Atmosphere,
+    s: &ProSettings,
+    obs_memo: &mut Option<(f64, atmosphere::AmbientState)>,
+) -> ground_memo::PointGround {
+    let (r, h) = (p.distance_m, p.observer_height_m);
+    let obs = observer_state(atm, h, obs_memo);
+    let mut ground = s.ground;
+    ground.air_density_kg_m3 = obs.density_kg_m3;
+    let gamma = p.elevation_deg.to_radians();
+    ground_memo::PointGround {
+        ground,
+        sound_speed_m_s: obs.sound_speed_m_s,
+        geometry: reflection_geometry_from_elevation(r, gamma.max(-std::f64::consts::FRAC_PI_2), h),
+    }
+}
+
+/// The atmosphere at the observer's height; an observer's points share
+/// it, so it is looked up once.
+fn observer_state(
+    atm: &Atmosphere,
+    h: f64,
+    memo: &mut Option<(f64, atmosphere::AmbientState)>,
+) -> atmosphere::AmbientState {
+    match *memo {
+        Some((hm, st)) if hm.to_bits() == h.to_bits() => st,
+        _ => {
+            let st = atm.at_altitude(atm.ground_altitude_m() + h);
+            *memo = Some((h, st));
+            st
+        }
+    }
 }
 
 #[cfg(test)]
