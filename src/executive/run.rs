@@ -309,12 +309,9 @@ pub fn execute(
                 if running == 0 {
                     break;
                 }
-                let Ok((i, r)) = res_rx.recv() else { break };
-                running -= 1;
-                alone_running = false;
-                run.finish(i, r, on_warning);
                 // Tables nothing still to run reads leave the store, so
-                // that their memory is reused by the next steps.
+                // that their memory is reused by the next steps; after
+                // the launches, so that freeing them delays no step.
                 let needed: BTreeSet<&str> = (0..n)
                     .filter(|&k| !run.finished[k])
                     .flat_map(|k| plan.steps[k].input_names.values().flatten())
@@ -322,6 +319,10 @@ pub fn execute(
                     .chain(run.finally.iter().copied())
                     .collect();
                 run.store.retain(|name, _| needed.contains(name.as_str()));
+                let Ok((i, r)) = res_rx.recv() else { break };
+                running -= 1;
+                alone_running = false;
+                run.finish(i, r, on_warning);
             }
             drop(job_tx);
         });
