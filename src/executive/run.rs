@@ -531,26 +531,13 @@ mod tests {
             Ok(())
         }
     }
-    static SLOW_FAIL: Timed = Timed {
-        ms: 150,
-        fail: true,
-        word: "slow",
-    };
-    static FAST_FAIL: Timed = Timed {
-        ms: 0,
-        fail: true,
-        word: "fast",
-    };
-    static SLOW_OK: Timed = Timed {
-        ms: 150,
-        fail: false,
-        word: "first",
-    };
-    static FAST_OK: Timed = Timed {
-        ms: 0,
-        fail: false,
-        word: "second",
-    };
+    const fn timed(ms: u64, fail: bool, word: &'static str) -> Timed {
+        Timed { ms, fail, word }
+    }
+    static SLOW_FAIL: Timed = timed(150, true, "slow");
+    static FAST_FAIL: Timed = timed(0, true, "fast");
+    static SLOW_OK: Timed = timed(150, false, "first");
+    static FAST_OK: Timed = timed(0, false, "second");
 
     fn timed_plan(modules: [&'static Timed; 2]) -> Plan {
         let dir = std::env::temp_dir().join(format!("anopp-exec-{}", std::process::id()));

@@ -340,15 +340,6 @@ fn not_clean_is_eight_db_louder() {
 fn band_powers_give_the_direct_values_to_rounding() {
     let centres: Vec<f64> = (10..=43).map(|n| 10f64.powf(n as f64 / 10.0)).collect();
     let powers = BandPowers::new(&centres);
-    let components = [
-        Component::Wing,
-        Component::HorizontalTail,
-        Component::VerticalTail,
-        Component::Slats,
-        Component::Flaps,
-        Component::NoseGear,
-        Component::MainGear,
-    ];
     let mut worst = 0.0f64;
     for (delta, slots) in [(true, 1), (false, 3)] {
         let mut a = stca();
@@ -356,7 +347,7 @@ fn band_powers_give_the_direct_values_to_rounding() {
         a.flaps.slots = slots;
         for mach in [0.0, 0.05, 0.2, 0.35] {
             for theta in [5.0, 45.0, 90.0, 140.0, 175.0] {
-                for c in components {
+                for c in Component::ALL {
                     let at = ComponentAt::new(c, &a, &state(mach), theta, 30.0, 0.3048);
                     for (j, &f) in centres.iter().enumerate() {
                         let (direct, band) = (at.msp_star(f), at.msp_star_band(&powers, j));
