@@ -294,6 +294,20 @@ pub fn fan_noise(
     (s, tones)
 }
 
+/// Inlet and discharge levels T + F1 + F2 + F3 (eq 1), summed in that
+/// order; the discharge's IGV term is the caller's.
+fn path_levels(
+    t: f64,
+    inlet: (f64, f64),
+    discharge: (f64, f64),
+    f3: impl Fn(Path) -> f64,
+) -> (f64, f64) {
+    (
+        t + inlet.0 + inlet.1 + f3(Path::Inlet),
+        t + discharge.0 + discharge.1 + f3(Path::Discharge),
+    )
+}
+
 /// The terms of [`fan_noise`] that do not depend on the angle, worked out
 /// once per source time (the same operations, so the same bits).
 #[derive(Debug, Clone, Copy)]
@@ -401,12 +415,8 @@ impl<'a> FanAtTime<'a> {
 
         // Broadband.
         let bb = o.broadband;
-        let l_ib = t + self.ib.0 + self.ib.1 + f3_broadband(bb, Path::Inlet, theta_deg);
-        let l_db = t
-            + self.db.0
-            + self.db.1
-            + f3_broadband(bb, Path::Discharge, theta_deg)
-            + igv_db(Path::Discharge, false, igv);
+        let (l_ib, l_db) = path_levels(t, self.ib, self.db, |p| f3_broadband(bb, p, theta_deg));
+        let l_db = l_db + igv_db(Path::Discharge, false, igv);
         // 10^((L + shape)/10) as 10^(L/10) 10^(shape/10): one power per
         // band for both paths (equal to rounding; see the module docs).
         let (a_ib, a_db) = (msp(l_ib), msp(l_db));
@@ -418,12 +428,8 @@ impl<'a> FanAtTime<'a> {
 
         // Rotor–stator tones.
         let tm = o.tones;
-        let l_it = t + self.it.0 + self.it.1 + f3_tones(tm, Path::Inlet, theta_deg);
-        let l_dt = t
-            + self.dt.0
-            + self.dt.1
-            + f3_tones(tm, Path::Discharge, theta_deg)
-            + igv_db(Path::Discharge, true, igv);
+        let (l_it, l_dt) = path_levels(t, self.it, self.dt, |p| f3_tones(tm, p, theta_deg));
+        let l_dt = l_dt + igv_db(Path::Discharge, true, igv);
         // Each harmonic as 10^(L/10) times its drop's 10^(−ΔL_h/10) (worked
         // out per source time) and the clean-up's, where there is one.
         let (e_it, e_dt) = (msp(l_it), msp(l_dt));
