@@ -208,6 +208,6 @@ fn compare_files(
 fn text_cell(d: &ColumnData, i: usize) -> String {
     match d {
         ColumnData::Real(v) => anopp_core::csvio::format_number(v[i]),
-        ColumnData::Text(v) => v[i].clone(),
+        ColumnData::Text(v) => v[i].to_string(),
     }
 }

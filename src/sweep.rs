@@ -639,16 +639,16 @@ pub fn tables(
                 }
                 Column::real(&q, dim, v)
             } else {
-                let mut v = Vec::new();
+                let mut v = anopp_core::LabelsBuilder::default();
                 for (_, t) in &parts {
                     if let ColumnData::Text(x) = &t.columns[ci].data {
-                        v.extend(x.iter().cloned());
+                        x.iter().for_each(|s| v.push(s));
                     }
                 }
                 Column {
                     quantity: q,
                     dim,
-                    data: ColumnData::Text(v),
+                    data: ColumnData::Text(v.finish()),
                 }
             };
             table.push(col);
@@ -663,7 +663,7 @@ pub fn tables(
         outcomes
             .iter()
             .map(|o| if o.error.is_some() { "failed" } else { "ok" }.to_string())
-            .collect(),
+            .collect::<Vec<String>>(),
     ));
     summary.push(Column::text(
         "message",
@@ -673,7 +673,7 @@ pub fn tables(
                 // One line per case in the CSV.
                 o.error.clone().unwrap_or_default().replace('\n', " ")
             })
-            .collect(),
+            .collect::<Vec<String>>(),
     ));
     out.insert(0, ("sweep_cases".to_string(), summary));
     out

@@ -147,15 +147,15 @@ pub fn parse_csv(text: &str, origin: &str, skip_rows: usize) -> Result<Table> {
         let data = if numeric[c] {
             ColumnData::Real(std::mem::take(&mut numbers[c]).into())
         } else {
-            let mut col = Vec::with_capacity(rows);
+            let mut col = crate::table::LabelsBuilder::with_capacity(rows);
             for r in 0..rows {
                 let (a, b) = spans[r * ncol + c];
                 let text = std::str::from_utf8(&arena[a as usize..b as usize]).map_err(|_| {
                     Error::input(format!("{origin}:{}:{}: not UTF-8 text", lines[r], c + 1))
                 })?;
-                col.push(text.to_string());
+                col.push(text);
             }
-            ColumnData::Text(col)
+            ColumnData::Text(col.finish())
         };
         table.push(Column {
             quantity: name.clone(),
@@ -405,7 +405,7 @@ pub fn to_csv_string(table: &Table, system: UnitSystem, digits: Option<usize>) -
                     let x = if *f == 1.0 { v[r] } else { v[r] / f };
                     format_number_digits(x, digits)
                 }
-                ColumnData::Text(v) => v[r].clone(),
+                ColumnData::Text(v) => v[r].to_string(),
             });
         }
         w.write_record(&row)

@@ -30,6 +30,6 @@ pub use flight_path::{FlightPath, FlightPoint};
 pub use grid::Grid;
 pub use module::{Context, Module, ParamKind, ParamSpec, Params, Severity, TableSlot};
 pub use source_variables::{SourceState, SourceVariables};
-pub use table::{Column, ColumnData, Table};
+pub use table::{Column, ColumnData, Labels, LabelsBuilder, Table};
 pub use units::{Dim, UnitSystem};
 pub use value::{Location, Value};

@@ -165,10 +165,154 @@ impl std::fmt::Debug for Reals {
     }
 }
 
+/// The values of a text column (observer, component, path names): each
+/// distinct value is held once and each row is its index, so a column of
+/// thousands of rows naming two observers allocates two strings, and
+/// cloning or dropping it (every table in the store, every filtered copy)
+/// touches no row. Read by row as `&str` (`labels[r]`, [`Labels::iter`]).
+#[derive(Clone, Default)]
+pub struct Labels(Arc<LabelRows>);
+
+#[derive(Clone, Default)]
+struct LabelRows {
+    /// Distinct values, in order of first appearance.
+    values: Vec<Box<str>>,
+    /// Each row's index into `values`.
+    rows: Vec<u32>,
+}
+
+impl Labels {
+    /// `n` rows of one value.
+    pub fn repeat(value: &str, n: usize) -> Labels {
+        let values = if n == 0 {
+            Vec::new()
+        } else {
+            vec![value.into()]
+        };
+        Labels(Arc::new(LabelRows {
+            values,
+            rows: vec![0; n],
+        }))
+    }
+    pub fn len(&self) -> usize {
+        self.0.rows.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.rows.is_empty()
+    }
+    /// The rows' values in row order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        self.0.rows.iter().map(|&k| &*self.0.values[k as usize])
+    }
+    /// The rows as owned strings.
+    pub fn to_vec(&self) -> Vec<String> {
+        self.iter().map(str::to_string).collect()
+    }
+    /// The rows whose `keep` is true.
+    pub fn filter(&self, keep: &[bool]) -> Labels {
+        let rows = self
+            .0
+            .rows
+            .iter()
+            .zip(keep)
+            .filter(|(_, k)| **k)
+            .map(|(r, _)| *r)
+            .collect();
+        Labels(Arc::new(LabelRows {
+            values: self.0.values.clone(),
+            rows,
+        }))
+    }
+}
+
+/// Builds [`Labels`] row by row; a run of equal values (the usual order of
+/// a table) costs one comparison a row.
+#[derive(Default)]
+pub struct LabelsBuilder {
+    inner: LabelRows,
+    index: std::collections::HashMap<Box<str>, u32>,
+    last: Option<u32>,
+}
+
+impl LabelsBuilder {
+    pub fn with_capacity(n: usize) -> LabelsBuilder {
+        LabelsBuilder {
+            inner: LabelRows {
+                values: Vec::new(),
+                rows: Vec::with_capacity(n),
+            },
+            ..LabelsBuilder::default()
+        }
+    }
+    pub fn push(&mut self, value: &str) {
+        self.push_n(value, 1);
+    }
+    /// `n` rows of `value`.
+    pub fn push_n(&mut self, value: &str, n: usize) {
+        let k = match self.last {
+            Some(k) if &*self.inner.values[k as usize] == value => k,
+            _ => {
+                let k = match self.index.get(value) {
+                    Some(&k) => k,
+                    None => {
+                        let k = self.inner.values.len() as u32;
+                        self.inner.values.push(value.into());
+                        self.index.insert(value.into(), k);
+                        k
+                    }
+                };
+                self.last = Some(k);
+                k
+            }
+        };
+        self.inner.rows.extend(std::iter::repeat_n(k, n));
+    }
+    pub fn finish(self) -> Labels {
+        Labels(Arc::new(self.inner))
+    }
+}
+
+impl std::ops::Index<usize> for Labels {
+    type Output = str;
+    fn index(&self, r: usize) -> &str {
+        &self.0.values[self.0.rows[r] as usize]
+    }
+}
+
+impl<S: AsRef<str>> FromIterator<S> for Labels {
+    fn from_iter<I: IntoIterator<Item = S>>(iter: I) -> Labels {
+        let iter = iter.into_iter();
+        let mut b = LabelsBuilder::with_capacity(iter.size_hint().0);
+        for s in iter {
+            b.push(s.as_ref());
+        }
+        b.finish()
+    }
+}
+
+impl From<Vec<String>> for Labels {
+    fn from(v: Vec<String>) -> Labels {
+        v.iter().collect()
+    }
+}
+
+impl PartialEq for Labels {
+    fn eq(&self, other: &Labels) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+            || (self.len() == other.len() && self.iter().eq(other.iter()))
+    }
+}
+
+impl std::fmt::Debug for Labels {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
     Real(Reals),
-    Text(Vec<String>),
+    Text(Labels),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -191,11 +335,11 @@ impl Column {
             data: ColumnData::Real(data),
         }
     }
-    pub fn text(quantity: &str, data: Vec<String>) -> Column {
+    pub fn text(quantity: &str, data: impl Into<Labels>) -> Column {
         Column {
             quantity: quantity.to_string(),
             dim: Dim::None,
-            data: ColumnData::Text(data),
+            data: ColumnData::Text(data.into()),
         }
     }
     /// Name in SI, the name modules use.
@@ -349,7 +493,7 @@ impl Table {
                     .iter()
                     .enumerate()
                     .find(|(_, s)| s.trim().parse::<f64>().is_err())
-                    .map(|(i, s)| (i, s.clone()))
+                    .map(|(i, s)| (i, s.to_string()))
                     .unwrap_or((0, String::new()));
                 Err(Error::input(format!(
                     "{}: column `{name}` must be numeric, found `{cell}` at {}",
@@ -360,22 +504,20 @@ impl Table {
         }
     }
 
-    /// A text column; numeric columns are turned into text.
+    /// A text column as owned strings; numeric columns are turned into text.
     pub fn text(&self, name: &str) -> Result<Vec<String>> {
         Ok(match &self.column(name)?.data {
-            ColumnData::Text(v) => v.clone(),
+            ColumnData::Text(v) => v.to_vec(),
             ColumnData::Real(v) => v.iter().map(|x| format_number(*x)).collect(),
         })
     }
 
-    /// A text column without copying it when it is text; numeric columns
-    /// are turned into text as [`Table::text`] does.
-    pub fn text_ref(&self, name: &str) -> Result<std::borrow::Cow<'_, [String]>> {
+    /// A text column (shared, not copied); numeric columns are turned
+    /// into text as [`Table::text`] does.
+    pub fn labels(&self, name: &str) -> Result<Labels> {
         Ok(match &self.column(name)?.data {
-            ColumnData::Text(v) => std::borrow::Cow::Borrowed(v.as_slice()),
-            ColumnData::Real(v) => {
-                std::borrow::Cow::Owned(v.iter().map(|x| format_number(*x)).collect())
-            }
+            ColumnData::Text(v) => v.clone(),
+            ColumnData::Real(v) => v.iter().map(|x| format_number(*x)).collect(),
         })
     }
 
@@ -437,13 +579,7 @@ impl Table {
                             .map(|(x, _)| *x)
                             .collect(),
                     ),
-                    ColumnData::Text(v) => ColumnData::Text(
-                        v.iter()
-                            .zip(keep)
-                            .filter(|(_, k)| **k)
-                            .map(|(x, _)| x.clone())
-                            .collect(),
-                    ),
+                    ColumnData::Text(v) => ColumnData::Text(v.filter(keep)),
                 },
             })
             .collect();
@@ -576,6 +712,40 @@ mod tests {
         let spl = shown.real("spl_db").unwrap();
         assert!((spl[0] - 80.0).abs() < 1e-12, "{}", spl[0]);
         assert_eq!(spl[1..], [-200.0; 3]);
+    }
+
+    #[test]
+    fn labels_hold_each_value_once_and_read_back_row_by_row() {
+        let rows = ["lateral", "lateral", "flyover", "lateral", "", "flyover"];
+        let l: Labels = rows.iter().collect();
+        assert_eq!(l.len(), rows.len());
+        assert_eq!(l.iter().collect::<Vec<_>>(), rows);
+        assert_eq!(&l[2], "flyover");
+        assert_eq!(l.0.values.len(), 3, "three distinct values");
+        assert_eq!(l.to_vec(), rows.map(String::from).to_vec());
+        // Row by row, in runs, or repeated: the same rows compare equal
+        // whatever the order of the distinct values.
+        let mut b = LabelsBuilder::with_capacity(6);
+        b.push_n("", 0);
+        b.push("lateral");
+        b.push_n("lateral", 1);
+        b.push_n("flyover", 1);
+        b.push("lateral");
+        b.push("");
+        b.push("flyover");
+        assert_eq!(b.finish(), l);
+        let other: Labels = ["flyover", "lateral"].iter().collect();
+        assert_ne!(other, l);
+        assert_eq!(Labels::repeat("x", 3).to_vec(), ["x", "x", "x"]);
+        assert!(Labels::repeat("x", 0).is_empty());
+        // A clone shares the rows; a filter keeps their values.
+        assert!(Arc::ptr_eq(&l.clone().0, &l.0));
+        let kept = l.filter(&[false, true, true, false, true, false]);
+        assert_eq!(kept.iter().collect::<Vec<_>>(), ["lateral", "flyover", ""]);
+        let t = Table::new("t").with(Column::text("observer", l.clone()));
+        assert_eq!(t.labels("observer").unwrap(), l);
+        let f = t.filter_rows(&[true, false, false, false, false, true]);
+        assert_eq!(f.text("observer").unwrap(), ["lateral", "flyover"]);
     }
 
     #[test]

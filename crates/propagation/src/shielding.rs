@@ -39,7 +39,7 @@ impl Shielding {
     pub fn from_tables(tables: &[&Table]) -> Result<Shielding> {
         let mut out = Shielding::default();
         for t in tables {
-            let obs = t.text_ref(schema::OBSERVER).map_err(|_| {
+            let obs = t.labels(schema::OBSERVER).map_err(|_| {
                 Error::input(format!(
                     "{}: a shielding table needs an `observer` column (LOAD's constants = {{ observer = \"…\" }})",
                     t.origin
@@ -47,7 +47,7 @@ impl Shielding {
             })?;
             t.finite_real(schema::ATTENUATION_DB, false)?;
             // The distinct names (a table usually holds one observer).
-            let mut names: Vec<&String> = Vec::new();
+            let mut names: Vec<&str> = Vec::new();
             for o in obs.iter() {
                 if names.last() != Some(&o) && !names.contains(&o) {
                     names.push(o);
@@ -55,7 +55,7 @@ impl Shielding {
             }
             names.sort();
             for name in names {
-                let name = name.clone();
+                let name = name.to_string();
                 if out.observers.iter().any(|(n, _)| *n == name) {
                     return Err(Error::input(format!(
                         "{}: observer `{name}` has shielding in more than one table",

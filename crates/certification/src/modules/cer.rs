@@ -629,14 +629,17 @@ impl CompRows {
         Table::new(origin)
             .with(Column::text(
                 "chapter",
-                self.chapter.iter().map(|c| c.name().to_string()).collect(),
+                self.chapter
+                    .iter()
+                    .map(|c| c.name().to_string())
+                    .collect::<Vec<String>>(),
             ))
             .with(Column::text(
                 "far36_stage",
                 self.chapter
                     .iter()
                     .map(|c| c.far36_stage().to_string())
-                    .collect(),
+                    .collect::<Vec<String>>(),
             ))
             .with(Column::real("points", Dim::None, self.points.clone()))
             .with(Column::real(

@@ -197,7 +197,7 @@ impl Module for Cpt {
         let t = Table::new(ctx.label.clone())
             .with(Column::text(
                 "observer",
-                rows.iter().map(|r| r.name.clone()).collect(),
+                rows.iter().map(|r| r.name.clone()).collect::<Vec<String>>(),
             ))
             .with(Column::real(
                 "x",
@@ -212,7 +212,9 @@ impl Module for Cpt {
             .with(Column::real("height", Dim::Length, vec![h; rows.len()]))
             .with(Column::text(
                 "point",
-                rows.iter().map(|r| r.point.to_string()).collect(),
+                rows.iter()
+                    .map(|r| r.point.to_string())
+                    .collect::<Vec<String>>(),
             ));
         ctx.output("observers", t)
     }

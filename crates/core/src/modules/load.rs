@@ -282,7 +282,9 @@ fn add_constants(
             )));
         }
         let data = match v {
-            Value::Str(s) if dim == Dim::None => ColumnData::Text(vec![s.clone(); n]),
+            Value::Str(s) if dim == Dim::None => {
+                ColumnData::Text(crate::table::Labels::repeat(s, n))
+            }
             _ => match v.as_f64() {
                 Some(x) if x.is_finite() => {
                     ColumnData::Real(vec![unit.map_or(x, |u| u.to_si(x)); n].into())

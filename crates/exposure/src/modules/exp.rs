@@ -390,11 +390,15 @@ impl Module for Exp {
         let op_table = Table::new("")
             .with(Column::text(
                 "footprint",
-                ops.iter().map(|o| o.footprint.clone()).collect(),
+                ops.iter()
+                    .map(|o| o.footprint.clone())
+                    .collect::<Vec<String>>(),
             ))
             .with(Column::text(
                 "aircraft",
-                ops.iter().map(|o| o.aircraft.clone()).collect(),
+                ops.iter()
+                    .map(|o| o.aircraft.clone())
+                    .collect::<Vec<String>>(),
             ))
             .with(Column::real(
                 "day",

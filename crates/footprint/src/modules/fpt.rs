@@ -432,7 +432,7 @@ impl Module for Fpt {
         let table = Table::new("")
             .with(Column::text(
                 "observer",
-                obs.iter().map(|o| o.name.clone()).collect(),
+                obs.iter().map(|o| o.name.clone()).collect::<Vec<String>>(),
             ))
             .with(Column::real(
                 "x",
@@ -463,11 +463,16 @@ impl Module for Fpt {
             ))
             .with(Column::text(
                 "complete",
-                metrics.iter().map(|m| m.complete.to_string()).collect(),
+                metrics
+                    .iter()
+                    .map(|m| m.complete.to_string())
+                    .collect::<Vec<String>>(),
             ))
             .with(Column::text(
                 "mirrored",
-                (0..n).map(|k| (source_of[k] != k).to_string()).collect(),
+                (0..n)
+                    .map(|k| (source_of[k] != k).to_string())
+                    .collect::<Vec<String>>(),
             ));
         ctx.output("footprint", table)?;
 

@@ -4,7 +4,7 @@ use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema;
-use anopp_core::table::{Column, Table};
+use anopp_core::table::{Column, Labels, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
@@ -123,12 +123,12 @@ pub fn epnl_table(t: &Table, opts: &EffOptions) -> Result<(Table, Vec<String>)> 
     let [epnl, pnltm, tm, t0, t1, d, sel, lamax, pi, pf] = c;
     let mut out = Table::new("").with(Column::text(
         "observer",
-        order.iter().map(|(o, _)| o.to_string()).collect(),
+        order.iter().map(|(o, _)| *o).collect::<Labels>(),
     ));
     if comp.is_some() {
         out.push(Column::text(
             "component",
-            order.iter().map(|(_, k)| k.to_string()).collect(),
+            order.iter().map(|(_, k)| *k).collect::<Labels>(),
         ));
     }
     let mut out = out

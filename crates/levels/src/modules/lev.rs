@@ -2,13 +2,12 @@
 
 use anopp_core::schema;
 use rayon::prelude::*;
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
-use anopp_core::table::{Column, Table};
+use anopp_core::table::{Column, Labels, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
@@ -75,7 +74,7 @@ fn time_key(t: f64) -> u64 {
 
 /// The `component` column of a table, if any; several tables must agree
 /// on having one.
-fn components_of<'a>(tables: &[&'a Table]) -> Result<Option<Vec<Cow<'a, [String]>>>> {
+fn components_of(tables: &[&Table]) -> Result<Option<Vec<Labels>>> {
     let with: Vec<bool> = tables.iter().map(|t| t.has(schema::COMPONENT)).collect();
     if with.iter().all(|w| !w) {
         return Ok(None);
@@ -89,7 +88,7 @@ fn components_of<'a>(tables: &[&'a Table]) -> Result<Option<Vec<Cow<'a, [String]
     }
     tables
         .iter()
-        .map(|t| t.text_ref(schema::COMPONENT))
+        .map(|t| t.labels(schema::COMPONENT))
         .collect::<Result<Vec<_>>>()
         .map(Some)
 }
@@ -116,7 +115,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
     let mut spectra: BTreeMap<(usize, usize, u64), BTreeMap<i32, f64>> = BTreeMap::new();
     let mut times: BTreeMap<u64, f64> = BTreeMap::new();
     for (ti, t) in tables.iter().enumerate() {
-        let obs = t.text_ref(schema::OBSERVER)?;
+        let obs = t.labels(schema::OBSERVER)?;
         let comp = components.as_ref().map(|c| &c[ti]);
         let time = t.real(schema::TIME_S)?;
         let band = t.real(schema::BAND_HZ)?;
@@ -173,8 +172,8 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
     }
     let n = spectra.len();
     let mut cols: [Vec<f64>; 8] = std::array::from_fn(|_| Vec::with_capacity(n));
-    let mut names = Vec::with_capacity(n);
-    let mut comp_names = Vec::with_capacity(n);
+    let mut names = LabelsBuilder::with_capacity(n);
+    let mut comp_names = LabelsBuilder::with_capacity(n);
     // BTreeMap order is (observer, component, time bits); positive times
     // sort by bits, so sort times numerically per observer explicitly.
     let mut keys: Vec<(usize, usize, u64)> = spectra.keys().copied().collect();
@@ -267,16 +266,16 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
             for (c, v) in cols.iter_mut().zip(row) {
                 c.push(v);
             }
-            names.push(observer_order[key.0].clone());
+            names.push(&observer_order[key.0]);
             if components.is_some() {
-                comp_names.push(component_order[key.1].clone());
+                comp_names.push(&component_order[key.1]);
             }
         }
     }
     let [time, oaspl, la, ld, pnl, pnlt, c, tb] = cols;
-    let mut out = Table::new("").with(Column::text("observer", names));
+    let mut out = Table::new("").with(Column::text("observer", names.finish()));
     if components.is_some() {
-        out.push(Column::text("component", comp_names));
+        out.push(Column::text("component", comp_names.finish()));
     }
     Ok(out
         .with(Column::real("time", Dim::Time, time))

@@ -35,7 +35,7 @@ use std::collections::BTreeMap;
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, TableSlot,
 };
-use anopp_core::table::{Column, Table};
+use anopp_core::table::{Column, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
@@ -56,13 +56,13 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
         }
     };
     for (name, t) in tables {
-        let obs = t.text_ref(schema::OBSERVER)?;
+        let obs = t.labels(schema::OBSERVER)?;
         let comp = if t.has(schema::COMPONENT) {
-            Some(t.text_ref(schema::COMPONENT)?)
+            Some(t.labels(schema::COMPONENT)?)
         } else {
             None
         };
-        let comp_of = |r: usize| comp.as_ref().map_or(*name, |c| c[r].as_str());
+        let comp_of = |r: usize| comp.as_ref().map_or(*name, |c| &c[r]);
         let (time, band, spl) = (
             t.real(schema::TIME_S)?,
             t.real(schema::BAND_HZ)?,
@@ -106,7 +106,7 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
                     "{}: {}: observer {}, component {}, t = {} s, {} Hz appears twice (two tables of one component?)",
                     t.origin,
                     t.row_label(r),
-                    obs[r],
+                    &obs[r],
                     comp_of(r),
                     time[r],
                     band[r]
@@ -157,10 +157,9 @@ fn total_name(p: &Params) -> Result<&str> {
     Ok(t)
 }
 
+/// The real columns of the output; the names are added per history.
 #[derive(Default)]
 struct Rows {
-    obs: Vec<String>,
-    comp: Vec<String>,
     t: Vec<f64>,
     b: Vec<f64>,
     f: Vec<f64>,
@@ -185,8 +184,6 @@ fn band_frequencies(n: i32) -> (f64, f64) {
 impl Rows {
     fn with_capacity(n: usize) -> Rows {
         Rows {
-            obs: Vec::with_capacity(n),
-            comp: Vec::with_capacity(n),
             t: Vec::with_capacity(n),
             b: Vec::with_capacity(n),
             f: Vec::with_capacity(n),
@@ -194,18 +191,14 @@ impl Rows {
         }
     }
     fn append(&mut self, mut other: Rows) {
-        self.obs.append(&mut other.obs);
-        self.comp.append(&mut other.comp);
         self.t.append(&mut other.t);
         self.b.append(&mut other.b);
         self.f.append(&mut other.f);
         self.l.append(&mut other.l);
     }
-    fn push(&mut self, obs: &str, comp: &str, h: &History) {
+    fn push(&mut self, h: &History) {
         for (t, spec) in h {
             for (&n, &v) in spec {
-                self.obs.push(obs.to_string());
-                self.comp.push(comp.to_string());
                 self.t.push(*t);
                 let (b, f) = band_frequencies(n);
                 self.b.push(b);
@@ -299,23 +292,27 @@ impl Module for Sum {
             .collect();
         let parts: Vec<Rows> = histories
             .par_iter()
-            .map(|(obs, comp, h)| {
+            .map(|(_, _, h)| {
                 let mut r = Rows::with_capacity(h.iter().map(|(_, s)| s.len()).sum());
-                r.push(obs, comp, h);
+                r.push(h);
                 r
             })
             .collect();
         let n: usize = parts.iter().map(|p| p.t.len()).sum();
         let mut rows = Rows::with_capacity(n);
-        for p in parts {
+        let mut obs = LabelsBuilder::with_capacity(n);
+        let mut comp = LabelsBuilder::with_capacity(n);
+        for (p, (o, c, _)) in parts.into_iter().zip(&histories) {
+            obs.push_n(o, p.t.len());
+            comp.push_n(c, p.t.len());
             rows.append(p);
         }
         for w in warnings {
             ctx.warn(w);
         }
         let table = Table::new("")
-            .with(Column::text("observer", rows.obs))
-            .with(Column::text("component", rows.comp))
+            .with(Column::text("observer", obs.finish()))
+            .with(Column::text("component", comp.finish()))
             .with(Column::real("time", Dim::Time, rows.t))
             .with(Column::real("band", Dim::Frequency, rows.b))
             .with(Column::real("frequency", Dim::Frequency, rows.f))
@@ -351,12 +348,12 @@ mod tests {
         let n = obs.len();
         let mut out = Table::new("test").with(Column::text(
             "observer",
-            obs.iter().map(|s| s.to_string()).collect(),
+            obs.iter().map(|s| s.to_string()).collect::<Vec<String>>(),
         ));
         if let Some(c) = comp {
             out.push(Column::text(
                 "component",
-                c.iter().map(|s| s.to_string()).collect(),
+                c.iter().map(|s| s.to_string()).collect::<Vec<String>>(),
             ));
         }
         out.with(Column::real("time", Dim::Time, t.to_vec()))

@@ -31,7 +31,7 @@ use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema::{self, real_column};
-use anopp_core::table::{Column, Table};
+use anopp_core::table::{Column, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::value::Value;
 use anopp_core::{Error, Result};
@@ -383,11 +383,11 @@ impl Module for Geo {
             })
             .collect();
         let mut cols: [Vec<f64>; 9] = Default::default();
-        let (mut on, mut sn) = (Vec::new(), Vec::new());
+        let (mut on, mut sn) = (LabelsBuilder::default(), LabelsBuilder::default());
         for rows in per_observer {
             for (oi, si, g) in rows? {
-                on.push(observers[oi].name.clone());
-                sn.push(systems[si].name.clone());
+                on.push(&observers[oi].name);
+                sn.push(&systems[si].name);
                 for (c, v) in cols.iter_mut().zip([
                     g.reception_time_s,
                     g.emission_time_s,
@@ -405,8 +405,8 @@ impl Module for Geo {
         }
         let [t, te, r, th, ph, el, hs, ho, _] = cols;
         let table = Table::new("")
-            .with(Column::text(schema::OBSERVER, on))
-            .with(Column::text(schema::SOURCE, sn))
+            .with(Column::text(schema::OBSERVER, on.finish()))
+            .with(Column::text(schema::SOURCE, sn.finish()))
             .with(real_column(schema::TIME_S, Dim::Time, t))
             .with(real_column(schema::EMISSION_TIME_S, Dim::Time, te))
             .with(real_column(schema::DISTANCE_M, Dim::Length, r))

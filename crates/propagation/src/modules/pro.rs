@@ -9,7 +9,7 @@ use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
 use anopp_core::schema::{self, real_column};
-use anopp_core::table::{Column, Table};
+use anopp_core::table::{Column, Labels, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
@@ -277,8 +277,8 @@ impl Module for Pro {
         } = crate::chain::propagation_inputs(ctx)?;
         let geometry = ctx.input("geometry")?;
         let system = p.text("source_system")?;
-        let obs = geometry.text(schema::OBSERVER)?;
-        let src = geometry.text(schema::SOURCE)?;
+        let obs = geometry.labels(schema::OBSERVER)?;
+        let src = geometry.labels(schema::SOURCE)?;
         let c: Vec<&[f64]> = GEOMETRY_COLUMNS
             .iter()
             .map(|n| geometry.real(n))
@@ -286,13 +286,13 @@ impl Module for Pro {
         let mut order: Vec<String> = Vec::new();
         let mut points: Vec<Vec<PathPoint>> = Vec::new();
         for i in 0..geometry.rows() {
-            if src[i] != system {
+            if &src[i] != system {
                 continue;
             }
             let k = match order.iter().position(|o| *o == obs[i]) {
                 Some(k) => k,
                 None => {
-                    order.push(obs[i].clone());
+                    order.push(obs[i].to_string());
                     points.push(Vec::new());
                     order.len() - 1
                 }
@@ -309,7 +309,7 @@ impl Module for Pro {
         }
         if order.is_empty() {
             let systems: Vec<String> = {
-                let mut v = src.clone();
+                let mut v = src.to_vec();
                 v.dedup();
                 v
             };
@@ -415,7 +415,7 @@ impl Module for Pro {
         let bands = &sources[0].bands;
         let n = points.iter().map(Vec::len).sum::<usize>() * bands.len();
         let (mut on, mut t, mut b, mut f, mut l) = (
-            Vec::with_capacity(n),
+            LabelsBuilder::with_capacity(n),
             Vec::with_capacity(n),
             Vec::with_capacity(n),
             Vec::with_capacity(n),
@@ -426,8 +426,8 @@ impl Module for Pro {
             let (spectra, d) = res?;
             dropped += d;
             for (pt, spec) in points[k].iter().zip(spectra) {
+                on.push_n(&order[k], bands.len());
                 for (band, ms) in bands.iter().zip(spec) {
-                    on.push(order[k].clone());
                     t.push(pt.reception_time_s);
                     b.push(band.nominal_hz);
                     f.push(band.centre_hz);
@@ -447,10 +447,10 @@ impl Module for Pro {
                 bands[bands.len() - 1].nominal_hz
             ));
         }
-        let n_rows = on.len();
-        let mut table = Table::new("").with(Column::text(schema::OBSERVER, on));
+        let n_rows = t.len();
+        let mut table = Table::new("").with(Column::text(schema::OBSERVER, on.finish()));
         if let Some(c) = component_name(p)? {
-            table.push(Column::text(schema::COMPONENT, vec![c.to_string(); n_rows]));
+            table.push(Column::text(schema::COMPONENT, Labels::repeat(c, n_rows)));
         }
         let table = table
             .with(real_column(schema::TIME_S, Dim::Time, t))
