@@ -4,7 +4,7 @@ use crate::bands::noy_index;
 use crate::error::LevelsError;
 use crate::pnl::pnl;
 use crate::tone::{tone_correction, ToneCorrection, ToneMethod};
-use crate::weighting::{check_levels, check_spectrum, oaspl, weighting_db, Weighting};
+use crate::weighting::{check_levels, check_spectrum, weighting_db, Weighting};
 
 /// Levels of one spectrum.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,6 +69,8 @@ pub struct PreparedBands {
     bands_hz: Vec<f64>,
     /// (A, D) weightings in dB where Tables I/II have the band.
     weights: Vec<Option<(f64, f64)>>,
+    /// The same as factors on the band's energy, 10^(W/10).
+    factors: Vec<Option<(f64, f64)>>,
     noy: Vec<Option<usize>>,
     unweighted: Vec<f64>,
     missing: Vec<f64>,
@@ -90,6 +92,10 @@ impl PreparedBands {
                 },
             )
             .collect();
+        let factors = weights
+            .iter()
+            .map(|w| w.map(|(a, d)| (10f64.powf(a / 10.0), 10f64.powf(d / 10.0))))
+            .collect();
         let unweighted = bands_hz
             .iter()
             .zip(&weights)
@@ -108,6 +114,7 @@ impl PreparedBands {
         Ok(PreparedBands {
             bands_hz: bands_hz.to_vec(),
             weights,
+            factors,
             noy,
             unweighted,
             missing,
@@ -128,9 +135,41 @@ impl PreparedBands {
         spl_db: &[f64],
         method: ToneMethod,
     ) -> Result<SpectrumLevels, LevelsError> {
-        let (la_dba, pnl_pndb, tone, ld_dbd) = self.core(spl_db, method, true)?;
-        Ok(SpectrumLevels {
-            oaspl_db: oaspl(spl_db),
+        check_levels(self.bands_hz.len(), spl_db)?;
+        let energy: Vec<f64> = spl_db.iter().map(|&l| 10f64.powf(l / 10.0)).collect();
+        Ok(self.levels_of(&energy, spl_db, method))
+    }
+
+    /// Every level of one spectrum given as band energies, ⟨p²⟩ re p_ref²
+    /// (≥ 0; 0 is no energy): what PRO and SUM pass on. The energy sums
+    /// (OASPL, L_A, L_D) use the energies as they are, without a dB round
+    /// trip; PNL and the tone correction use their levels, 10 lg.
+    pub fn levels_of_energies(
+        &self,
+        energy: &[f64],
+        method: ToneMethod,
+    ) -> Result<SpectrumLevels, LevelsError> {
+        let spl: Vec<f64> = energy
+            .iter()
+            .map(|&e| {
+                if e > 0.0 {
+                    10.0 * e.log10()
+                } else if e == 0.0 {
+                    f64::NEG_INFINITY
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        check_levels(self.bands_hz.len(), &spl)?;
+        Ok(self.levels_of(energy, &spl, method))
+    }
+
+    /// `spl_db` is 10 lg `energy`, both checked.
+    fn levels_of(&self, energy: &[f64], spl_db: &[f64], method: ToneMethod) -> SpectrumLevels {
+        let (la_dba, pnl_pndb, tone, ld_dbd) = self.core(energy, spl_db, method, true);
+        SpectrumLevels {
+            oaspl_db: 10.0 * energy.iter().sum::<f64>().log10(),
             la_dba,
             ld_dbd,
             pnl_pndb,
@@ -140,7 +179,7 @@ impl PreparedBands {
             unweighted_bands_hz: self.unweighted.clone(),
             missing_noy_bands_hz: self.missing.clone(),
             tone,
-        })
+        }
     }
 
     /// PNLT (TPNdB) and L_A (dB(A)) only, the footprint's per-spectrum
@@ -150,7 +189,9 @@ impl PreparedBands {
         spl_db: &[f64],
         method: ToneMethod,
     ) -> Result<(f64, f64), LevelsError> {
-        let (la, pnl, tone, _) = self.core(spl_db, method, false)?;
+        check_levels(self.bands_hz.len(), spl_db)?;
+        let energy: Vec<f64> = spl_db.iter().map(|&l| 10f64.powf(l / 10.0)).collect();
+        let (la, pnl, tone, _) = self.core(&energy, spl_db, method, false);
         Ok((pnl + tone.correction_db, la))
     }
 
@@ -210,21 +251,23 @@ impl PreparedBands {
         tone_spl
     }
 
+    /// L_A, PNL, the tone correction and (with `with_d`) L_D of checked
+    /// band energies (re p_ref²) and their levels.
     fn core(
         &self,
+        energy: &[f64],
         spl_db: &[f64],
         method: ToneMethod,
         with_d: bool,
-    ) -> Result<(f64, f64, ToneCorrection, f64), LevelsError> {
-        check_levels(self.bands_hz.len(), spl_db)?;
+    ) -> (f64, f64, ToneCorrection, f64) {
         let mut ea = 0.0;
         let mut ed = 0.0;
         let mut spl24 = [f64::NEG_INFINITY; 24];
-        for ((w, k), &l) in self.weights.iter().zip(&self.noy).zip(spl_db) {
+        for (((w, k), &e), &l) in self.factors.iter().zip(&self.noy).zip(energy).zip(spl_db) {
             if let Some((a, d)) = w {
-                ea += 10f64.powf((l + a) / 10.0);
+                ea += e * a;
                 if with_d {
-                    ed += 10f64.powf((l + d) / 10.0);
+                    ed += e * d;
                 }
             }
             if let Some(k) = k {
@@ -233,13 +276,59 @@ impl PreparedBands {
         }
         let pnl_pndb = pnl(&spl24);
         let tone = tone_correction(&self.tone_levels(&spl24), method);
-        Ok((10.0 * ea.log10(), pnl_pndb, tone, 10.0 * ed.log10()))
+        (10.0 * ea.log10(), pnl_pndb, tone, 10.0 * ed.log10())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Levels from band energies are those of their dB levels (eqs 1-14)
+    /// to rounding: OASPL 10 lg Σe, L_A and L_D by the weighted sums of
+    /// `weighted_level`, PNL and the tone correction unchanged; a band of
+    /// no energy is −∞ dB; a negative energy is refused.
+    #[test]
+    fn levels_of_energies_are_the_levels_of_their_db() {
+        let bands: Vec<f64> = crate::NOY_BANDS_HZ.to_vec();
+        let prep = PreparedBands::new(&bands).unwrap();
+        for s in 0..50 {
+            let spl: Vec<f64> = (0..24)
+                .map(|i| {
+                    let u = ((s * 13 + i * 5) as f64 * 0.618_033_988_749_895).fract();
+                    if (s + i) % 11 == 0 {
+                        f64::NEG_INFINITY
+                    } else {
+                        40.0 + s as f64 + 20.0 * u - 0.5 * i as f64
+                    }
+                })
+                .collect();
+            let e: Vec<f64> = spl.iter().map(|l| 10f64.powf(l / 10.0)).collect();
+            let a = prep.levels(&spl, ToneMethod::default()).unwrap();
+            let b = prep.levels_of_energies(&e, ToneMethod::default()).unwrap();
+            let total = 10.0 * e.iter().sum::<f64>().log10();
+            assert!((b.oaspl_db - total).abs() < 1e-12);
+            let la = crate::weighted_level(Weighting::A, &bands, &spl).unwrap();
+            let ld = crate::weighted_level(Weighting::D, &bands, &spl).unwrap();
+            for (x, y) in [
+                (a.oaspl_db, b.oaspl_db),
+                (la, b.la_dba),
+                (la, a.la_dba),
+                (ld, b.ld_dbd),
+                (a.pnl_pndb, b.pnl_pndb),
+                (a.pnlt_tpndb, b.pnlt_tpndb),
+            ] {
+                assert!((x - y).abs() < 1e-11, "{x} vs {y}");
+            }
+            assert_eq!(a.tone_band_hz, b.tone_band_hz);
+        }
+        let mut e = vec![1e6; 24];
+        e[3] = -1.0;
+        assert!(prep.levels_of_energies(&e, ToneMethod::default()).is_err());
+        assert!(prep
+            .levels_of_energies(&e[..23], ToneMethod::default())
+            .is_err());
+    }
 
     /// The fast path's PNLT and L_A are libm's to 1e-12 dB over spectra
     /// from quiet to loud, with floored bands, tones and a partial band set.

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 /// Floor written for a band with no energy, dB (as PRO's).
 pub const SPL_FLOOR_DB: f64 = -100.0;
 
-/// ⟨p²⟩ re p_ref² by band number.
+/// ⟨p²⟩ (Pa²) by band number.
 pub type Spectrum = BTreeMap<i32, f64>;
 
 /// One component's spectra at one observer, by time.

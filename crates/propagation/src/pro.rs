@@ -108,6 +108,9 @@
 //! the ground effect. Output `received_spectra`: `observer, time_s, band_hz,
 //! frequency_hz, spl_db` (reception time; SPL re 20 µPa; a band with no
 //! energy is written as −100 dB so that no infinity reaches a file).
+//! Inside a run the level column is held as `msp_pa2`, the received ⟨p²⟩
+//! (`Table::shown_in_db` at −100 dB), so that SUM and LEV add and weight
+//! it without a dB round trip; written, plotted or swept it is `spl_db`.
 //! Observers are propagated in parallel; each observer's numbers do not
 //! depend on the thread count.
 //!

@@ -104,6 +104,9 @@ fn index_of(order: &mut Vec<String>, name: &str) -> usize {
     }
 }
 
+/// p_ref², Pa².
+const P_REF2: f64 = anopp_core::constants::P_REF * anopp_core::constants::P_REF;
+
 /// Levels of every (observer, \[component,\] time) spectrum of the summed
 /// tables.
 pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
@@ -111,7 +114,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
     let mut component_order: Vec<String> = Vec::new();
     let components = components_of(tables)?;
     // (observer index, component index, time) -> band number -> mean-square
-    // (re p_ref²).
+    // pressure (Pa²).
     let mut spectra: BTreeMap<(usize, usize, u64), BTreeMap<i32, f64>> = BTreeMap::new();
     let mut times: BTreeMap<u64, f64> = BTreeMap::new();
     for (ti, t) in tables.iter().enumerate() {
@@ -119,7 +122,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
         let comp = components.as_ref().map(|c| &c[ti]);
         let time = t.real(schema::TIME_S)?;
         let band = t.real(schema::BAND_HZ)?;
-        let spl = t.real(schema::SPL_DB)?;
+        let msp = super::BandMsp::of(t)?;
         // Rows come in runs of one spectrum: the previous row's band
         // number, names and spectrum are reused while they repeat.
         let mut last_band = super::BandNumbers::new();
@@ -166,7 +169,7 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
                 times.insert(key.2, time[r]);
                 last_time = time[r].to_bits();
             }
-            run.push((n, 10f64.powf(spl[r] / 10.0)));
+            run.push((n, msp.at(r)));
         }
         flush(run_key, &mut run);
     }
@@ -195,29 +198,16 @@ pub fn levels_table(tables: &[&Table], method: ToneMethod) -> Result<Table> {
                     .keys()
                     .map(|&n| crate::bands::nominal_of(n).unwrap_or(0.0))
                     .collect();
-                let spl: Vec<f64> = bands_map
-                    .values()
-                    .map(|&ms| {
-                        if ms > 0.0 {
-                            10.0 * ms.log10()
-                        } else {
-                            f64::NEG_INFINITY
-                        }
-                    })
-                    .collect();
+                let energy: Vec<f64> = bands_map.values().map(|&ms| ms / P_REF2).collect();
                 let time = times[&key.2];
                 // The band set is checked and prepared once while it
-                // repeats (it does for every spectrum of a history): then
-                // only the levels are checked, as `spectrum_levels` checks
-                // them.
+                // repeats (it does for every spectrum of a history).
                 let lv = match &prepared {
                     Some(p) if p.bands_hz() == bands_hz.as_slice() => {
-                        crate::weighting::check_levels(bands_hz.len(), &spl)
-                            .and_then(|()| p.levels(&spl, method))
+                        p.levels_of_energies(&energy, method)
                     }
-                    _ => crate::weighting::check_spectrum(&bands_hz, &spl).and_then(|()| {
-                        let p = prepared.insert(PreparedBands::new(&bands_hz)?);
-                        p.levels(&spl, method)
+                    _ => PreparedBands::new(&bands_hz).and_then(|p| {
+                        prepared.insert(p).levels_of_energies(&energy, method)
                     }),
                 }
                 .map_err(|e| {
@@ -327,5 +317,81 @@ impl Module for Lev {
         }
         let out = levels_table(&tables, method)?;
         ctx.output("levels", out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Spectra passed in ⟨p²⟩ with a dB floor (PRO's, SUM's tables) give
+    /// the levels of the same spectra in dB at that floor, to rounding: a
+    /// band below the floor counts as the floor, in the energy sums and in
+    /// the tone procedure alike.
+    #[test]
+    fn spectra_in_msp_give_the_levels_of_the_spectra_in_db() {
+        let bands: Vec<f64> = crate::NOY_BANDS_HZ.to_vec();
+        let n = bands.len();
+        let mut spl = Vec::new();
+        for s in 0..3 {
+            for i in 0..n {
+                // Levels falling 10 dB a band to below the −100 dB floor,
+                // there in a zigzag that would read as tones were it not
+                // floored.
+                let zigzag = if i > 16 && i % 2 == 0 { -40.0 } else { 0.0 };
+                let l = 70.0 - 3.0 * s as f64 - 10.0 * i as f64 + zigzag;
+                spl.push(l);
+            }
+        }
+        let floor = -100.0;
+        let p2 = P_REF2;
+        let times: Vec<f64> = (0..3).flat_map(|s| vec![s as f64 * 0.5; n]).collect();
+        let b: Vec<f64> = (0..3).flat_map(|_| bands.clone()).collect();
+        let obs = Labels::repeat("x", 3 * n);
+        let in_db = Table::new("db")
+            .with(Column::text("observer", obs.clone()))
+            .with(Column::real("time", Dim::Time, times.clone()))
+            .with(Column::real("band", Dim::Frequency, b.clone()))
+            .with(Column::real(
+                "spl",
+                Dim::Decibel,
+                spl.iter().map(|l| l.max(floor)).collect(),
+            ));
+        let mut in_msp = Table::new("msp")
+            .with(Column::text("observer", obs))
+            .with(Column::real("time", Dim::Time, times))
+            .with(Column::real("band", Dim::Frequency, b))
+            .with(Column::real(
+                "msp",
+                Dim::MeanSquarePressure,
+                spl.iter().map(|l| p2 * 10f64.powf(l / 10.0)).collect(),
+            ));
+        in_msp.shown_in_db = Some(floor);
+        let method = ToneMethod::default();
+        let a = levels_table(&[&in_db], method).unwrap();
+        let m = levels_table(&[&in_msp], method).unwrap();
+        assert_eq!(a.rows(), 3);
+        for c in [
+            "oaspl_db",
+            "la_dba",
+            "ld_dbd",
+            "pnl_pndb",
+            "pnlt_tpndb",
+            "tone_correction_db",
+        ] {
+            for (x, y) in a.real(c).unwrap().iter().zip(m.real(c).unwrap()) {
+                assert!((x - y).abs() < 1e-11, "{c}: {x} vs {y}");
+            }
+        }
+        assert_eq!(
+            a.real("tone_band_hz").unwrap(),
+            m.real("tone_band_hz").unwrap()
+        );
+        // A negative mean-square pressure names its row.
+        if let anopp_core::ColumnData::Real(v) = &mut in_msp.columns[3].data {
+            v.make_mut()[4] = -1.0;
+        }
+        let e = levels_table(&[&in_msp], method).unwrap_err().message;
+        assert!(e.contains("row 5: `msp_pa2` = -1"), "{e}");
     }
 }

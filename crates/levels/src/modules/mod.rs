@@ -1,7 +1,9 @@
 //! LEV and EFF as deck modules (manual 6.1, 6.2): tables in, tables out.
 //!
 //! LEV reads one or more `received_spectra` tables (`observer, time_s,
-//! band_hz, [frequency_hz,] spl_db`: from PRO, or LOADed measured data),
+//! band_hz, [frequency_hz,] spl_db`: from PRO, or LOADed measured data;
+//! PRO's and SUM's tables hold `msp_pa2` in place of `spl_db` inside a
+//! run, read at least at their dB floor),
 //! sums them on energy band by band at equal (observer, time) — a band
 //! missing from one table contributes no energy — and writes `levels`:
 //! `observer, time_s, oaspl_db, la_dba, ld_dbd, pnl_pndb, pnlt_tpndb,
@@ -37,6 +39,47 @@
 pub mod eff;
 pub mod lev;
 pub mod sum;
+
+use anopp_core::constants::P_REF;
+use anopp_core::schema;
+use anopp_core::table::Table;
+
+/// The band levels of a received-spectra table as mean-square pressure,
+/// Pa², row by row: its `msp_pa2` column as the table shows it (at least
+/// the floor of [`Table::shown_in_db`]: PRO's and SUM's −100 dB), or
+/// p_ref² 10^(L/10) of its `spl_db` column (spectra LOADed in dB).
+pub(crate) enum BandMsp<'a> {
+    Msp { msp: &'a [f64], floor: f64 },
+    Db(&'a [f64]),
+}
+
+impl<'a> BandMsp<'a> {
+    pub(crate) fn of(t: &'a Table) -> anopp_core::Result<BandMsp<'a>> {
+        if t.has(schema::MSP_PA2) && !t.has(schema::SPL_DB) {
+            let msp = t.real(schema::MSP_PA2)?;
+            if let Some(r) = msp.iter().position(|x| !(*x >= 0.0 && x.is_finite())) {
+                return Err(anopp_core::Error::input(format!(
+                    "{}: {}: `msp_pa2` = {}: expected a finite number ≥ 0",
+                    t.origin,
+                    t.row_label(r),
+                    msp[r]
+                )));
+            }
+            let floor = t.shown_in_db.map_or(0.0, anopp_core::table::floor_msp);
+            Ok(BandMsp::Msp { msp, floor })
+        } else {
+            Ok(BandMsp::Db(t.real(schema::SPL_DB)?))
+        }
+    }
+
+    /// Row `r`'s ⟨p²⟩, Pa².
+    pub(crate) fn at(&self, r: usize) -> f64 {
+        match self {
+            BandMsp::Msp { msp, floor } => msp[r].max(*floor),
+            BandMsp::Db(spl) => P_REF * P_REF * 10f64.powf(spl[r] / 10.0),
+        }
+    }
+}
 
 /// Band numbers of the `band_hz` values seen lately, by their bits: a
 /// spectra table repeats the same few bands in every spectrum. Direct

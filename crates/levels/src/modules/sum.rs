@@ -3,7 +3,9 @@
 //!
 //! # Input `spectra` (several tables)
 //! Received spectra as PRO writes them: `observer, [component,] time_s,
-//! band_hz, [frequency_hz,] spl_db`. A table's component is its
+//! band_hz, [frequency_hz,] spl_db`, or with `msp_pa2` in place of
+//! `spl_db` (PRO's own output inside a run: ⟨p²⟩, read at least at the
+//! table's dB floor, `Table::shown_in_db`). A table's component is its
 //! `component` column (PRO's `component` key) or, without one, the table's
 //! name. Each (observer, component, time, band) must appear once.
 //!
@@ -20,7 +22,8 @@
 //! written as −100 dB (PRO's floor).
 //!
 //! # Output `received_spectra`
-//! `observer, component, time_s, band_hz, frequency_hz, spl_db`: every
+//! `observer, component, time_s, band_hz, frequency_hz, spl_db` (held as
+//! `msp_pa2` with PRO's −100 dB floor inside the run, for LEV): every
 //! component's rows (component order of first appearance, then observer,
 //! time, band), then the `total` rows (name set by `total`). The table
 //! goes to LEV and EFF, which keep the components apart. Deterministic: no
@@ -63,10 +66,10 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
             None
         };
         let comp_of = |r: usize| comp.as_ref().map_or(*name, |c| &c[r]);
-        let (time, band, spl) = (
+        let (time, band, msp) = (
             t.real(schema::TIME_S)?,
             t.real(schema::BAND_HZ)?,
-            t.real(schema::SPL_DB)?,
+            super::BandMsp::of(t)?,
         );
         // Rows come in runs of one spectrum: the previous row's band
         // number, names and spectrum are reused while they repeat.
@@ -75,9 +78,9 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
         let mut at: Option<&mut (f64, Spectrum)> = None;
         for r in 0..t.rows() {
             let n = super::row_band_number(t, band, r, &mut last_band)?;
-            if !(time[r].is_finite() && spl[r].is_finite()) {
+            if !time[r].is_finite() {
                 return Err(Error::input(format!(
-                    "{}: {}: time and level must be finite",
+                    "{}: {}: time must be finite",
                     t.origin,
                     t.row_label(r)
                 )));
@@ -101,7 +104,7 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
                 );
             }
             let Some(at) = at.as_mut() else { continue };
-            if at.1.insert(n, 10f64.powf(spl[r] / 10.0)).is_some() {
+            if at.1.insert(n, msp.at(r)).is_some() {
                 return Err(Error::input(format!(
                     "{}: {}: observer {}, component {}, t = {} s, {} Hz appears twice (two tables of one component?)",
                     t.origin,
@@ -203,11 +206,7 @@ impl Rows {
                 let (b, f) = band_frequencies(n);
                 self.b.push(b);
                 self.f.push(f);
-                self.l.push(if v > 0.0 {
-                    (10.0 * v.log10()).max(SPL_FLOOR_DB)
-                } else {
-                    SPL_FLOOR_DB
-                });
+                self.l.push(v);
             }
         }
     }
@@ -316,7 +315,10 @@ impl Module for Sum {
             .with(Column::real("time", Dim::Time, rows.t))
             .with(Column::real("band", Dim::Frequency, rows.b))
             .with(Column::real("frequency", Dim::Frequency, rows.f))
-            .with(Column::real("spl", Dim::Decibel, rows.l));
+            .with(Column::real("msp", Dim::MeanSquarePressure, rows.l));
+        // In ⟨p²⟩ for LEV, shown as spl_db at the floor (as PRO's).
+        let mut table = table;
+        table.shown_in_db = Some(SPL_FLOOR_DB);
         ctx.output("received_spectra", table)
     }
 }
@@ -375,6 +377,31 @@ mod tests {
         let c = table(&["x"], None, &[0.0], &[55.5]);
         let e = read_components(&[("c", &c)]).unwrap_err();
         assert!(e.message.contains("not a 1/3-octave band"), "{}", e.message);
+    }
+
+    /// A table in ⟨p²⟩ with a dB floor (PRO's) is read as the same table
+    /// in dB at that floor: p_ref² 10^(L/10) per band, at least the floor's.
+    #[test]
+    fn spectra_in_msp_are_read_as_the_spectra_in_db() {
+        let p2 = anopp_core::constants::P_REF * anopp_core::constants::P_REF;
+        let levels = [60.0, -100.0, -250.0];
+        let mut db = table(&["x"; 3], None, &[0.0; 3], &[50.0, 63.0, 80.0]);
+        db.columns[3] = Column::real("spl", Dim::Decibel, vec![60.0, -100.0, -100.0]);
+        let mut msp = db.clone();
+        msp.columns[3] = Column::real(
+            "msp",
+            Dim::MeanSquarePressure,
+            levels.iter().map(|l| p2 * 10f64.powf(l / 10.0)).collect(),
+        );
+        msp.shown_in_db = Some(SPL_FLOOR_DB);
+        let a = read_components(&[("c", &db)]).unwrap();
+        let b = read_components(&[("c", &msp)]).unwrap();
+        let (sa, sb) = (&a.histories[0][0][0].1, &b.histories[0][0][0].1);
+        assert_eq!(sa.len(), 3);
+        for (n, x) in sa {
+            assert!((x - sb[n]).abs() <= 1e-12 * x, "band {n}: {x} vs {}", sb[n]);
+        }
+        assert!((sa[&17] - p2 * 1e6).abs() < 1e-12 * p2 * 1e6);
     }
 
     #[test]

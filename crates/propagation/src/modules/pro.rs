@@ -4,7 +4,6 @@
 //! `crate::tones` per observer in parallel, and the `received_spectra`
 //! table.
 
-use anopp_core::constants::P_REF;
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
@@ -431,12 +430,7 @@ impl Module for Pro {
                     t.push(pt.reception_time_s);
                     b.push(band.nominal_hz);
                     f.push(band.centre_hz);
-                    let spl = if ms > 0.0 {
-                        10.0 * (ms / (P_REF * P_REF)).log10()
-                    } else {
-                        SPL_FLOOR_DB
-                    };
-                    l.push(spl.max(SPL_FLOOR_DB));
+                    l.push(ms);
                 }
             }
         }
@@ -456,7 +450,12 @@ impl Module for Pro {
             .with(real_column(schema::TIME_S, Dim::Time, t))
             .with(real_column(schema::BAND_HZ, Dim::Frequency, b))
             .with(real_column(schema::FREQUENCY_HZ, Dim::Frequency, f))
-            .with(real_column(schema::SPL_DB, Dim::Decibel, l));
+            .with(real_column(schema::MSP_PA2, Dim::MeanSquarePressure, l));
+        // Passed on in ⟨p²⟩ (SUM and LEV add and weight it without a dB
+        // round trip), shown as spl_db at PRO's floor wherever it leaves
+        // the run.
+        let mut table = table;
+        table.shown_in_db = Some(SPL_FLOOR_DB);
         ctx.output("received_spectra", table)
     }
 }
