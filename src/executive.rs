@@ -5,6 +5,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 use anopp_core::module::{resolve_params, Module, Params};
 use anopp_core::value::closest;
@@ -82,244 +84,214 @@ pub struct Plan {
     pub keep: BTreeSet<String>,
 }
 
+/// One deck entry while planning: what the deck order pass has bound, the
+/// table it reads at check (LOAD's, ABS's) and the check of the LOADed
+/// tables it is bound to. The reads and checks run on the thread pool as
+/// soon as what they need is there; their results are taken in deck order
+/// afterwards, so the error reported is the first in deck order, as when
+/// everything ran one by one.
+struct Entry {
+    /// The step (its `prepared` not yet set) and, for each input name
+    /// bound to a table an earlier entry read at check, that entry.
+    planned: OnceLock<(Step, BTreeMap<String, usize>)>,
+    table: OnceLock<Result<Option<Table>>>,
+    /// Entries whose check waits for this entry's table; `None` once read.
+    waiting: Mutex<Option<Vec<usize>>>,
+    /// Reads this entry's check still waits for, plus one until the deck
+    /// order pass has registered them all.
+    pending: AtomicUsize,
+    checked: OnceLock<Result<()>>,
+}
+
+/// What planning's reads and checks share.
+struct Shared<'a> {
+    units: anopp_core::UnitSystem,
+    deck_dir: &'a Path,
+    entries: Vec<Entry>,
+}
+
+impl<'a> Shared<'a> {
+    fn planned(&self, i: usize) -> &(Step, BTreeMap<String, usize>) {
+        self.entries[i].planned.get().expect("planned before read")
+    }
+
+    fn table(&self, i: usize) -> Option<&Table> {
+        match self.entries[i].table.get() {
+            Some(Ok(Some(t))) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// Entry `i`'s read at check (LOAD's, ABS's file), on the pool.
+    fn read<'s>(&'s self, s: &rayon::Scope<'s>, i: usize) {
+        s.spawn(move |s| {
+            let step = &self.planned(i).0;
+            let t = step
+                .module
+                .table_at_check(&step.params, self.deck_dir, self.units);
+            self.set_table(s, i, t);
+        });
+    }
+
+    /// Entry `i`'s table is read: release the checks waiting for it.
+    fn set_table<'s>(&'s self, s: &rayon::Scope<'s>, i: usize, table: Result<Option<Table>>) {
+        let e = &self.entries[i];
+        let _ = e.table.set(table);
+        let waiting = lock(&e.waiting).take();
+        for j in waiting.unwrap_or_default() {
+            self.release(s, j);
+        }
+    }
+
+    /// Registers entry `j`'s check on the reads of `deps` (entries whose
+    /// table it reads); it runs once they and the registration are done.
+    fn register<'s>(&'s self, s: &rayon::Scope<'s>, j: usize, deps: &BTreeSet<usize>) {
+        self.entries[j]
+            .pending
+            .store(deps.len() + 1, Ordering::Release);
+        for &i in deps {
+            let mut waiting = lock(&self.entries[i].waiting);
+            match waiting.as_mut() {
+                Some(w) => w.push(j),
+                None => {
+                    drop(waiting);
+                    self.release(s, j);
+                }
+            }
+        }
+        self.release(s, j);
+    }
+
+    fn release<'s>(&'s self, s: &rayon::Scope<'s>, j: usize) {
+        if self.entries[j].pending.fetch_sub(1, Ordering::AcqRel) == 1 {
+            s.spawn(move |_| {
+                let (step, sources) = self.planned(j);
+                let get = |name: &str| sources.get(name).and_then(|&i| self.table(i));
+                let _ = self.entries[j]
+                    .checked
+                    .set(check_loaded(step, self.units, &get));
+            });
+        }
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Binds every entry in deck order and checks it as `run` would, except
+/// for computing. The files entries read at check (LOAD's, ABS's) are read
+/// on the pool while the entries are bound, and each entry's checks of the
+/// LOADed tables bound to it run as soon as those are read (issue 17); an
+/// error is the first in deck order whatever finishes first.
 pub fn plan(deck: Deck) -> Result<Plan> {
     let deck_dir = deck
         .path
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("."));
+    let shared = Shared {
+        units: deck.units,
+        deck_dir: &deck_dir,
+        entries: (0..deck.entries.len())
+            .map(|_| Entry {
+                planned: OnceLock::new(),
+                table: OnceLock::new(),
+                waiting: Mutex::new(Some(Vec::new())),
+                pending: AtomicUsize::new(0),
+                checked: OnceLock::new(),
+            })
+            .collect(),
+    };
     let mut available: BTreeSet<String> = BTreeSet::new();
     let mut produced_order: Vec<String> = Vec::new();
     let mut default_written: Vec<String> = Vec::new();
-    let mut steps = Vec::new();
     let mut warnings = Vec::new();
-    let codes: Vec<&str> = registry().iter().map(|m| m.code()).collect();
-    // Tables LOADed from files, read here as `run` reads them, so that
-    // `check` opens and validates every input file and the tables bound to
-    // roles with a known shape (a flight path) are checked before running.
-    let mut loaded: BTreeMap<String, Table> = BTreeMap::new();
-    // The files entries read at check (LOAD's, ABS's), read in parallel
-    // first; each result is taken where the entry is planned, so errors
-    // come in deck order as before (an entry whose parameters do not
-    // resolve is read there, after its parameter error).
-    let mut at_check: Vec<Option<Result<Option<Table>>>> = {
-        use rayon::prelude::*;
-        deck.entries
-            .par_iter()
-            .map(|e| {
-                let module = find_module(&e.module)?;
-                if !matches!(module.code(), "LOAD" | "ABS") {
-                    return None;
+    // The deck order pass binds each entry and starts its read and its
+    // check; it stops at the first error it finds, which is reported
+    // unless an earlier entry's read or check fails (`late`: the error
+    // comes after the entry's own read and check).
+    let mut failure: Option<(usize, Error, bool)> = None;
+    rayon::scope(|s| {
+        let shared = &shared;
+        // The entry whose output each table name is, so far.
+        let mut producer: BTreeMap<String, usize> = BTreeMap::new();
+        // Entries whose table at check is (or may be) a table.
+        let mut reads_table = vec![false; deck.entries.len()];
+        for (entry, e) in deck.entries.iter().enumerate() {
+            let step = match bind(&deck, e, &available) {
+                Ok((step, w)) => {
+                    warnings.extend(w);
+                    step
                 }
-                let (params, _) =
-                    resolve_params(module.code(), module.params(), &e.params, deck.units).ok()?;
-                Some(module.table_at_check(&params, &deck_dir, deck.units))
-            })
-            .collect()
+                Err(err) => {
+                    failure = Some((entry, err, false));
+                    return;
+                }
+            };
+            let sources: BTreeMap<String, usize> = step
+                .input_names
+                .values()
+                .flatten()
+                .filter_map(|n| Some((n.clone(), *producer.get(n)?)))
+                .collect();
+            let deps: BTreeSet<usize> = sources
+                .values()
+                .copied()
+                .filter(|&i| reads_table[i])
+                .collect();
+            let module = step.module;
+            let spawned = matches!(module.code(), "LOAD" | "ABS");
+            let output_names: Vec<String> = step.output_names.values().cloned().collect();
+            let _ = shared.entries[entry].planned.set((step, sources));
+            if spawned {
+                reads_table[entry] = true;
+                shared.read(s, entry);
+            } else {
+                let step = &shared.planned(entry).0;
+                let t = module.table_at_check(&step.params, shared.deck_dir, shared.units);
+                reads_table[entry] = matches!(t, Ok(Some(_)));
+                shared.set_table(s, entry, t);
+            }
+            if !deps.is_empty() {
+                shared.register(s, entry, &deps);
+            }
+            let writes_by_default = match module.writes_by_default(&shared.planned(entry).0.params)
+            {
+                Ok(w) => w,
+                Err(err) => {
+                    failure = Some((entry, err, true));
+                    return;
+                }
+            };
+            for name in output_names {
+                if available.insert(name.clone()) {
+                    produced_order.push(name.clone());
+                }
+                if writes_by_default && !default_written.contains(&name) {
+                    default_written.push(name.clone());
+                }
+                producer.insert(name, entry);
+            }
+        }
+    });
+
+    let bound = match &failure {
+        Some((entry, _, late)) => entry + usize::from(*late),
+        None => deck.entries.len(),
     };
-
-    for (entry, e) in deck.entries.iter().enumerate() {
-        let module = find_module(&e.module).ok_or_else(|| {
-            let hint = closest(&e.module.to_uppercase(), codes.iter().copied())
-                .map(|c| format!("; did you mean {c}?"))
-                .unwrap_or_default();
-            Error::input(format!(
-                "{}: unknown module `{}`{hint} (available: {})",
-                e.location,
-                e.module,
-                codes.join(", ")
-            ))
-        })?;
-        let label = format!("entry {} ({})", e.index, module.code());
-        // Every deck error names file:line:col; one a module raises without
-        // a location gets that of its [[execute]] entry.
-        let locate = |err: Error| {
-            if has_location(&err.message) {
-                err
-            } else {
-                err.context(format!("{}: {label}", e.location))
-            }
-        };
-        let (params, w) = resolve_params(module.code(), module.params(), &e.params, deck.units)
-            .map_err(locate)?;
-        warnings.extend(w);
-        warnings.extend(module.check(&params).map_err(locate)?);
-        observer_names(&e.params)?;
-
-        // Inputs.
-        let mut input_names = BTreeMap::new();
-        for (role, names, loc) in &e.inputs {
-            if !module.inputs().iter().any(|s| s.role == role) {
-                let roles: Vec<&str> = module.inputs().iter().map(|s| s.role).collect();
-                let hint = closest(role, roles.iter().copied())
-                    .map(|c| format!("; did you mean `{c}`?"))
-                    .unwrap_or_else(|| {
-                        if roles.is_empty() {
-                            "; it reads no tables".to_string()
-                        } else {
-                            format!("; its inputs are {}", roles.join(", "))
-                        }
-                    });
-                return Err(Error::input(format!(
-                    "{loc}: {} has no input `{role}`{hint}",
-                    module.code()
-                )));
-            }
-            for n in names {
-                if !available.contains(n) {
-                    return Err(Error::input(format!(
-                        "{loc}: {label}: input `{role}` names table `{n}`, which no earlier entry produces{}",
-                        closest(n, available.iter().map(String::as_str))
-                            .map(|c| format!(" (did you mean `{c}`?)"))
-                            .unwrap_or_default()
-                    )));
-                }
-            }
-            input_names.insert(role.clone(), names.clone());
+    let mut steps = Vec::with_capacity(bound);
+    for e in shared.entries.into_iter().take(bound) {
+        if let Some(Err(err)) = e.checked.into_inner() {
+            return Err(err);
         }
-        for slot in module.inputs() {
-            if input_names.contains_key(slot.role) {
-                continue;
-            }
-            if available.contains(slot.default_name) {
-                input_names.insert(slot.role.to_string(), vec![slot.default_name.to_string()]);
-            } else if slot.required {
-                return Err(Error::input(format!(
-                    "{}: {label} needs table `{}` (input `{}`: {}), which no earlier entry produces; \
-                     run the module that makes it first, LOAD it, or name another table with inputs = {{ {} = \"...\" }}",
-                    e.location, slot.default_name, slot.role, slot.doc, slot.role
-                )));
-            }
-        }
-
-        // Outputs.
-        let mut output_names = BTreeMap::new();
-        let slots = module.outputs();
-        if let Some((name, loc)) = &e.output {
-            if slots.len() != 1 {
-                return Err(Error::input(format!(
-                    "{loc}: {} writes {} tables; name them with outputs = {{ role = \"name\" }} (roles: {})",
-                    module.code(),
-                    slots.len(),
-                    slots.iter().map(|s| s.role).collect::<Vec<_>>().join(", ")
-                )));
-            }
-            named(name, loc)?;
-            output_names.insert(slots[0].role.to_string(), name.clone());
-        }
-        for (role, name, loc) in &e.outputs {
-            if !slots.iter().any(|s| s.role == role) {
-                return Err(Error::input(format!(
-                    "{loc}: {} has no output `{role}` (its outputs are {})",
-                    module.code(),
-                    slots.iter().map(|s| s.role).collect::<Vec<_>>().join(", ")
-                )));
-            }
-            named(name, loc)?;
-            output_names.insert(role.clone(), name.clone());
-        }
-        for slot in slots {
-            if output_names.contains_key(slot.role) {
-                continue;
-            }
-            let name = module.default_output_name(&params, slot)?;
-            output_names.insert(slot.role.to_string(), name);
-        }
-        for (role, names) in &input_names {
-            for n in names {
-                if let Some(t) = loaded.get(n) {
-                    check_input_table(role, t, deck.units).map_err(|err| {
-                        err.context(format!("{}: {label}: input `{role}`", e.location))
-                    })?;
-                    // The module's own reading of the table, prefixed as a
-                    // failed step is in `execute`, so check and run agree.
-                    module.check_input(role, t, &params).map_err(|err| {
-                        if has_location(&err.message) {
-                            err
-                        } else {
-                            err.context(format!("{}: {label}", e.location))
-                        }
-                    })?;
-                }
-            }
-            // A LOADed ATM profile: the levels ATM would build, and the
-            // size of the atmosphere they give.
-            if module.code() == "ATM" && role == "profile" {
-                if let Some(t) = names.first().and_then(|n| loaded.get(n)) {
-                    atmosphere::modules::atm::input_from_params(&params, Some(t))
-                        .and_then(|input| atmosphere::atmosphere(&input).map(|_| ()))
-                        .map_err(|err| {
-                            if has_location(&err.message) {
-                                err
-                            } else {
-                                err.context(format!("{}: {label}: input `{role}`", e.location))
-                            }
-                        })?;
-                }
-            }
-            // Source tables known at check time: their grid and their
-            // source radius against the module's `source_radius` key.
-            if role == "source" && module.params().iter().any(|p| p.key == "source_radius") {
-                if let Some(tables) = names
-                    .iter()
-                    .map(|n| loaded.get(n))
-                    .collect::<Option<Vec<&Table>>>()
-                {
-                    let sources = tables
-                        .into_iter()
-                        .map(propagation::pro::SourceTable::from_table)
-                        .collect::<Result<Vec<_>>>()
-                        .map_err(|err| {
-                            err.context(format!("{}: {label}: input `{role}`", e.location))
-                        })?;
-                    propagation::pro::resolve_source_radius(&sources, &params).map_err(|err| {
-                        if has_location(&err.message) {
-                            err
-                        } else {
-                            err.context(format!("{}: {label}", e.location))
-                        }
-                    })?;
-                }
-            }
-        }
-        check_loaded_inputs(module.code(), &input_names, &loaded, deck.units).map_err(|err| {
-            if has_location(&err.message) {
-                err
-            } else {
-                err.context(format!("{}: {label}", e.location))
-            }
-        })?;
-        let prepared = match at_check[entry].take() {
-            Some(read) => read?,
-            None => module.table_at_check(&params, &deck_dir, deck.units)?,
-        };
-        if let Some(t) = &prepared {
-            for name in output_names.values() {
-                loaded.insert(name.clone(), t.clone());
-            }
-        } else {
-            for name in output_names.values() {
-                loaded.remove(name);
-            }
-        }
-        let writes_by_default = module.writes_by_default(&params)?;
-        for name in output_names.values() {
-            if available.insert(name.clone()) {
-                produced_order.push(name.clone());
-            }
-            if writes_by_default && !default_written.contains(name) {
-                default_written.push(name.clone());
-            }
-        }
-        steps.push(Step {
-            module,
-            location: e.location.clone(),
-            params,
-            label,
-            input_names,
-            output_names,
-            prepared,
-        });
+        let prepared = e.table.into_inner().expect("read in the scope")?;
+        let (mut step, _) = e.planned.into_inner().expect("planned");
+        step.prepared = prepared;
+        steps.push(step);
+    }
+    if let Some((_, err, _)) = failure {
+        return Err(err);
     }
 
     let written = match &deck.output_tables {
@@ -348,6 +320,194 @@ pub fn plan(deck: Deck) -> Result<Plan> {
         warnings,
         keep: BTreeSet::new(),
     })
+}
+
+/// An entry bound to its module: its parameters resolved and checked, its
+/// input and output tables named (`available`: the tables earlier entries
+/// produce), with the warnings of its parameters.
+fn bind(
+    deck: &Deck,
+    e: &crate::deck::Entry,
+    available: &BTreeSet<String>,
+) -> Result<(Step, Vec<String>)> {
+    let module = find_module(&e.module).ok_or_else(|| {
+        let codes: Vec<&str> = registry().iter().map(|m| m.code()).collect();
+        let hint = closest(&e.module.to_uppercase(), codes.iter().copied())
+            .map(|c| format!("; did you mean {c}?"))
+            .unwrap_or_default();
+        Error::input(format!(
+            "{}: unknown module `{}`{hint} (available: {})",
+            e.location,
+            e.module,
+            codes.join(", ")
+        ))
+    })?;
+    let label = format!("entry {} ({})", e.index, module.code());
+    // Every deck error names file:line:col; one a module raises without
+    // a location gets that of its [[execute]] entry.
+    let locate = |err: Error| {
+        if has_location(&err.message) {
+            err
+        } else {
+            err.context(format!("{}: {label}", e.location))
+        }
+    };
+    let (params, mut warnings) =
+        resolve_params(module.code(), module.params(), &e.params, deck.units).map_err(locate)?;
+    warnings.extend(module.check(&params).map_err(locate)?);
+    observer_names(&e.params)?;
+
+    // Inputs.
+    let mut input_names = BTreeMap::new();
+    for (role, names, loc) in &e.inputs {
+        if !module.inputs().iter().any(|s| s.role == role) {
+            let roles: Vec<&str> = module.inputs().iter().map(|s| s.role).collect();
+            let hint = closest(role, roles.iter().copied())
+                .map(|c| format!("; did you mean `{c}`?"))
+                .unwrap_or_else(|| {
+                    if roles.is_empty() {
+                        "; it reads no tables".to_string()
+                    } else {
+                        format!("; its inputs are {}", roles.join(", "))
+                    }
+                });
+            return Err(Error::input(format!(
+                "{loc}: {} has no input `{role}`{hint}",
+                module.code()
+            )));
+        }
+        for n in names {
+            if !available.contains(n) {
+                return Err(Error::input(format!(
+                    "{loc}: {label}: input `{role}` names table `{n}`, which no earlier entry produces{}",
+                    closest(n, available.iter().map(String::as_str))
+                        .map(|c| format!(" (did you mean `{c}`?)"))
+                        .unwrap_or_default()
+                )));
+            }
+        }
+        input_names.insert(role.clone(), names.clone());
+    }
+    for slot in module.inputs() {
+        if input_names.contains_key(slot.role) {
+            continue;
+        }
+        if available.contains(slot.default_name) {
+            input_names.insert(slot.role.to_string(), vec![slot.default_name.to_string()]);
+        } else if slot.required {
+            return Err(Error::input(format!(
+                "{}: {label} needs table `{}` (input `{}`: {}), which no earlier entry produces; \
+                 run the module that makes it first, LOAD it, or name another table with inputs = {{ {} = \"...\" }}",
+                e.location, slot.default_name, slot.role, slot.doc, slot.role
+            )));
+        }
+    }
+
+    // Outputs.
+    let mut output_names = BTreeMap::new();
+    let slots = module.outputs();
+    if let Some((name, loc)) = &e.output {
+        if slots.len() != 1 {
+            return Err(Error::input(format!(
+                "{loc}: {} writes {} tables; name them with outputs = {{ role = \"name\" }} (roles: {})",
+                module.code(),
+                slots.len(),
+                slots.iter().map(|s| s.role).collect::<Vec<_>>().join(", ")
+            )));
+        }
+        named(name, loc)?;
+        output_names.insert(slots[0].role.to_string(), name.clone());
+    }
+    for (role, name, loc) in &e.outputs {
+        if !slots.iter().any(|s| s.role == role) {
+            return Err(Error::input(format!(
+                "{loc}: {} has no output `{role}` (its outputs are {})",
+                module.code(),
+                slots.iter().map(|s| s.role).collect::<Vec<_>>().join(", ")
+            )));
+        }
+        named(name, loc)?;
+        output_names.insert(role.clone(), name.clone());
+    }
+    for slot in slots {
+        if output_names.contains_key(slot.role) {
+            continue;
+        }
+        let name = module.default_output_name(&params, slot)?;
+        output_names.insert(slot.role.to_string(), name);
+    }
+    let step = Step {
+        module,
+        location: e.location.clone(),
+        params,
+        label,
+        input_names,
+        output_names,
+        prepared: None,
+    };
+    Ok((step, warnings))
+}
+
+/// The checks of the tables bound to a step that exist at check (`get`
+/// gives those an earlier entry read): the role's shape, the module's own
+/// reading of each, and the checks of several tables together.
+fn check_loaded<'t>(
+    step: &Step,
+    units: anopp_core::UnitSystem,
+    get: &dyn Fn(&str) -> Option<&'t Table>,
+) -> Result<()> {
+    let (module, params, label, location) =
+        (step.module, &step.params, &step.label, &step.location);
+    let locate = |err: Error| {
+        if has_location(&err.message) {
+            err
+        } else {
+            err.context(format!("{location}: {label}"))
+        }
+    };
+    for (role, names) in &step.input_names {
+        for n in names {
+            if let Some(t) = get(n) {
+                check_input_table(role, t, units)
+                    .map_err(|err| err.context(format!("{location}: {label}: input `{role}`")))?;
+                // The module's own reading of the table, prefixed as a
+                // failed step is in `execute`, so check and run agree.
+                module.check_input(role, t, params).map_err(locate)?;
+            }
+        }
+        // A LOADed ATM profile: the levels ATM would build, and the
+        // size of the atmosphere they give.
+        if module.code() == "ATM" && role == "profile" {
+            if let Some(t) = names.first().and_then(|n| get(n)) {
+                atmosphere::modules::atm::input_from_params(params, Some(t))
+                    .and_then(|input| atmosphere::atmosphere(&input).map(|_| ()))
+                    .map_err(|err| {
+                        if has_location(&err.message) {
+                            err
+                        } else {
+                            err.context(format!("{location}: {label}: input `{role}`"))
+                        }
+                    })?;
+            }
+        }
+        // Source tables known at check time: their grid and their
+        // source radius against the module's `source_radius` key.
+        if role == "source" && module.params().iter().any(|p| p.key == "source_radius") {
+            if let Some(tables) = names
+                .iter()
+                .map(|n| get(n))
+                .collect::<Option<Vec<&Table>>>()
+            {
+                let sources = tables
+                    .into_iter()
+                    .map(propagation::pro::SourceTable::from_table)
+                    .collect::<Result<Vec<_>>>()
+                    .map_err(|err| err.context(format!("{location}: {label}: input `{role}`")))?;
+                propagation::pro::resolve_source_radius(&sources, params).map_err(locate)?;
+            }
+        }
+    }
+    check_loaded_inputs(module.code(), &step.input_names, get, units).map_err(locate)
 }
 
 /// Checks of an input table whose shape the role fixes, made where the
@@ -386,17 +546,17 @@ fn observer_names(given: &[(String, anopp_core::Value, anopp_core::Location)]) -
 
 /// The aircraft and path tables of the path modules, read at check as the
 /// module reads them, when every table it needs was LOADed.
-fn check_loaded_inputs(
+fn check_loaded_inputs<'t>(
     code: &str,
     input_names: &BTreeMap<String, Vec<String>>,
-    loaded: &BTreeMap<String, Table>,
+    loaded: &dyn Fn(&str) -> Option<&'t Table>,
     units: anopp_core::UnitSystem,
 ) -> Result<()> {
     let get = |role: &str| {
         input_names
             .get(role)
             .and_then(|n| n.first())
-            .and_then(|n| loaded.get(n))
+            .and_then(|n| loaded(n))
     };
     let at = |role: &str, e: Error| e.context(format!("input `{role}`"));
     match code {
