@@ -49,23 +49,37 @@ pub struct Entry {
 
 /// Byte offset → 1-based (line, column in characters).
 pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    line_col_in(text, &line_starts(text), offset)
+}
+
+/// The byte offset of each line's start.
+fn line_starts(text: &str) -> Vec<usize> {
+    std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect()
+}
+
+/// [`line_col`] with the line starts found once (a deck has a location
+/// for every key).
+fn line_col_in(text: &str, starts: &[usize], offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
+    let line = starts.partition_point(|&s| s <= offset);
+    let start = starts[line - 1];
+    let col = text.get(start..offset).map_or(0, |s| s.chars().count()) + 1;
     (line, col)
 }
 
 struct Src<'a> {
     path: &'a Path,
     text: &'a str,
+    line_starts: Vec<usize>,
 }
 
 impl Src<'_> {
     fn loc(&self, span: Option<std::ops::Range<usize>>) -> Location {
         match span {
             Some(s) => {
-                let (line, column) = line_col(self.text, s.start);
+                let (line, column) = line_col_in(self.text, &self.line_starts, s.start);
                 Location {
                     file: self.path.to_path_buf(),
                     line,
@@ -176,7 +190,11 @@ pub fn parse(path: &Path, text: String) -> Result<Deck> {
             e.message().trim()
         ))
     })?;
-    let src = Src { path, text: &text };
+    let src = Src {
+        path,
+        text: &text,
+        line_starts: line_starts(&text),
+    };
     let root = doc.as_table();
     // `sweep` and `collect` are read by src/sweep.rs.
     keys_of(
@@ -409,6 +427,24 @@ pub fn parse(path: &Path, text: String) -> Result<Deck> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_and_column_count_lines_and_characters() {
+        let text = "a = 1\n\nb = \"é\" # x\nlast";
+        for (offset, want) in [
+            (0, (1, 1)),
+            (4, (1, 5)),
+            (5, (1, 6)),
+            (6, (2, 1)),
+            (7, (3, 1)),
+            (12, (3, 6)),
+            (14, (3, 7)),
+            (text.len(), (4, 5)),
+            (text.len() + 9, (4, 5)),
+        ] {
+            assert_eq!(line_col(text, offset), want, "offset {offset}");
+        }
+    }
 
     fn p(text: &str) -> Result<Deck> {
         parse(Path::new("d.toml"), text.to_string())
