@@ -134,41 +134,10 @@ const JLD_OWN_FIELDS: &[Field<JldInputs>] = &[
         )
         .range(-30.0, 30.0, Severity::Error)
     ),
-    field!(
-        JldInputs,
-        weight_n,
-        ParamSpec::new(
-            "weight",
-            ParamKind::Real(Dim::Force),
-            ParamDefault::Required,
-            "aircraft weight W (landing weight, constant)",
-        )
-        .range(1.0, 1e8, Severity::Error)
-    ),
+    field!(JldInputs, weight_n, WEIGHT),
     field!(JldInputs, wing_area_m2, WING_AREA),
-    field!(
-        JldInputs,
-        n_engines,
-        count,
-        ParamSpec::new(
-            "n_engines",
-            ParamKind::Int,
-            ParamDefault::Required,
-            "number of engines N_eng",
-        )
-        .range(1.0, 16.0, Severity::Error)
-    ),
-    field!(
-        JldInputs,
-        engine_inclination_deg,
-        ParamSpec::new(
-            "engine_inclination",
-            ParamKind::Real(Dim::Angle),
-            ParamDefault::Real(0.0),
-            "engine inclination angle ε",
-        )
-        .range(-30.0, 30.0, Severity::Error)
-    ),
+    field!(JldInputs, n_engines, count, N_ENGINES),
+    field!(JldInputs, engine_inclination_deg, ENGINE_INCLINATION),
     field!(
         JldInputs,
         rolling_friction,

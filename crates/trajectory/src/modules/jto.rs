@@ -32,41 +32,10 @@ pub struct Jto;
 
 /// JTO's own fields; [`JTO_FIELDS`] adds the source-update criteria.
 const JTO_OWN_FIELDS: &[Field<JtoInputs>] = &[
-    field!(
-        JtoInputs,
-        weight_n,
-        ParamSpec::new(
-            "weight",
-            ParamKind::Real(Dim::Force),
-            ParamDefault::Required,
-            "aircraft weight W (takeoff weight, constant)",
-        )
-        .range(1.0, 1e8, Severity::Error)
-    ),
+    field!(JtoInputs, weight_n, WEIGHT),
     field!(JtoInputs, wing_area_m2, WING_AREA),
-    field!(
-        JtoInputs,
-        n_engines,
-        count,
-        ParamSpec::new(
-            "n_engines",
-            ParamKind::Int,
-            ParamDefault::Required,
-            "number of engines N_eng (thrust = N_eng · T_e)",
-        )
-        .range(1.0, 16.0, Severity::Error)
-    ),
-    field!(
-        JtoInputs,
-        engine_inclination_deg,
-        ParamSpec::new(
-            "engine_inclination",
-            ParamKind::Real(Dim::Angle),
-            ParamDefault::Real(0.0),
-            "engine inclination angle ε to the body axis",
-        )
-        .range(-30.0, 30.0, Severity::Error)
-    ),
+    field!(JtoInputs, n_engines, count, N_ENGINES),
+    field!(JtoInputs, engine_inclination_deg, ENGINE_INCLINATION),
     field!(
         JtoInputs,
         rotation_speed_m_s,

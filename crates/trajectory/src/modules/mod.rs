@@ -133,6 +133,28 @@ pub(crate) const RUNWAY_ALTITUDE: ParamSpec = ParamSpec::new(
 )
 .range(-500.0, 10000.0, Severity::Warn);
 /// The wing area of JTO and JLD (FLI's has a default).
+/// Parameters JTO and JLD share, declared once.
+pub(crate) const WEIGHT: ParamSpec = ParamSpec::new(
+    "weight",
+    ParamKind::Real(Dim::Force),
+    ParamDefault::Required,
+    "aircraft weight W (constant over the procedure)",
+)
+.range(1.0, 1e8, Severity::Error);
+pub(crate) const N_ENGINES: ParamSpec = ParamSpec::new(
+    "n_engines",
+    ParamKind::Int,
+    ParamDefault::Required,
+    "number of engines N_eng (thrust = N_eng · T_e)",
+)
+.range(1.0, 16.0, Severity::Error);
+pub(crate) const ENGINE_INCLINATION: ParamSpec = ParamSpec::new(
+    "engine_inclination",
+    ParamKind::Real(Dim::Angle),
+    ParamDefault::Real(0.0),
+    "engine inclination angle ε to the body axis",
+)
+.range(-30.0, 30.0, Severity::Error);
 pub(crate) const WING_AREA: ParamSpec = ParamSpec::new(
     "wing_area",
     ParamKind::Real(Dim::Area),
