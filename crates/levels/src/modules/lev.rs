@@ -11,6 +11,7 @@ use anopp_core::table::{Column, Labels, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
+use super::P_REF2;
 use crate::spectrum::PreparedBands;
 use crate::tone::ToneMethod;
 
@@ -103,9 +104,6 @@ fn index_of(order: &mut Vec<String>, name: &str) -> usize {
         }
     }
 }
-
-/// p_ref², Pa².
-const P_REF2: f64 = anopp_core::constants::P_REF * anopp_core::constants::P_REF;
 
 /// Levels of every (observer, \[component,\] time) spectrum of the summed
 /// tables.

@@ -42,6 +42,9 @@ pub mod sum;
 
 use anopp_core::constants::P_REF;
 use anopp_core::schema;
+
+/// p_ref², Pa².
+pub(crate) const P_REF2: f64 = P_REF * P_REF;
 use anopp_core::table::Table;
 
 /// The band levels of a received-spectra table as mean-square pressure,
@@ -76,7 +79,7 @@ impl<'a> BandMsp<'a> {
     pub(crate) fn at(&self, r: usize) -> f64 {
         match self {
             BandMsp::Msp { msp, floor } => msp[r].max(*floor),
-            BandMsp::Db(spl) => P_REF * P_REF * 10f64.powf(spl[r] / 10.0),
+            BandMsp::Db(spl) => P_REF2 * 10f64.powf(spl[r] / 10.0),
         }
     }
 }

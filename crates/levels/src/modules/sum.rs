@@ -383,7 +383,7 @@ mod tests {
     /// in dB at that floor: p_ref² 10^(L/10) per band, at least the floor's.
     #[test]
     fn spectra_in_msp_are_read_as_the_spectra_in_db() {
-        let p2 = anopp_core::constants::P_REF * anopp_core::constants::P_REF;
+        let p2 = super::super::P_REF2;
         let levels = [60.0, -100.0, -250.0];
         let mut db = table(&["x"; 3], None, &[0.0; 3], &[50.0, 63.0, 80.0]);
         db.columns[3] = Column::real("spl", Dim::Decibel, vec![60.0, -100.0, -100.0]);
