@@ -35,19 +35,26 @@ use crate::ground::{GroundEffect, GroundTable, GroundTableAxes, GroundTableRange
 
 pub struct Gra;
 
+/// The ground surface of 3.2, declared once: GRA tabulates it, PRO
+/// evaluates it directly (5.1), both from these keys.
+pub(crate) const SURFACE: ParamSpec = ParamSpec::new(
+    "surface",
+    ParamKind::Choice(&["delany-bazley", "hard"]),
+    ParamDefault::Text("delany-bazley"),
+    "ground surface: Delany-Bazley impedance with flow resistance σ, or acoustically hard (eq 19)",
+);
+pub(crate) const FLOW_RESISTANCE: ParamSpec = ParamSpec::new("flow_resistance", ParamKind::Real(Dim::FlowResistance), ParamDefault::Real(2.5e5), "specific flow resistance σ")
+    .range(1.0e5, 5.0e5, Severity::Warn);
+pub(crate) const INCOHERENCE: ParamSpec = ParamSpec::new("incoherence", ParamKind::Real(Dim::None), ParamDefault::Real(0.01), "incoherence constant a")
+    .range(0.001, 0.1, Severity::Warn);
+pub(crate) const SUBBANDS: ParamSpec = ParamSpec::new("subbands", ParamKind::Int, ParamDefault::Int(5), "subbands per 1/3-octave band N_b (odd)")
+    .range(1.0, 9.0, Severity::Error);
+
 const PARAMS: &[ParamSpec] = &[
-    ParamSpec::new(
-        "surface",
-        ParamKind::Choice(&["delany-bazley", "hard"]),
-        ParamDefault::Text("delany-bazley"),
-        "ground surface: Delany-Bazley impedance with flow resistance σ, or acoustically hard (eq 19)",
-    ),
-    ParamSpec::new("flow_resistance", ParamKind::Real(Dim::FlowResistance), ParamDefault::Real(2.5e5), "specific flow resistance σ")
-        .range(1.0e5, 5.0e5, Severity::Warn),
-    ParamSpec::new("incoherence", ParamKind::Real(Dim::None), ParamDefault::Real(0.01), "incoherence constant a")
-        .range(0.001, 0.1, Severity::Warn),
-    ParamSpec::new("subbands", ParamKind::Int, ParamDefault::Int(5), "subbands per 1/3-octave band N_b (odd)")
-        .range(1.0, 9.0, Severity::Error),
+    SURFACE,
+    FLOW_RESISTANCE,
+    INCOHERENCE,
+    SUBBANDS,
     ParamSpec::new("dips", ParamKind::Int, ParamDefault::Int(5), "ground dips resolved N_d").range(2.0, 10.0, Severity::Error),
     ParamSpec::new(
         "sound_speed",
@@ -92,7 +99,8 @@ const OUTPUTS: &[TableSlot] = &[TableSlot::required(
     "k_delta_r, cos_theta, eta, k_r2, g_factor (dimensionless, manual 3.2)",
 )];
 
-/// The ground model of the parameters (with ρ given).
+/// The ground model of [`SURFACE`], [`FLOW_RESISTANCE`], [`INCOHERENCE`]
+/// and [`SUBBANDS`] (with ρ given), for GRA and PRO.
 pub fn ground_effect_from_params(p: &Params, density: f64) -> Result<GroundEffect> {
     let surface = match p.text("surface")? {
         "hard" => Surface::Hard,

@@ -12,7 +12,8 @@ use anopp_core::table::{Column, Labels, LabelsBuilder, Table};
 use anopp_core::units::Dim;
 use anopp_core::{Error, Result};
 
-use crate::ground::{GroundEffect, GroundTable, Surface};
+use super::gra;
+use crate::ground::GroundTable;
 use crate::pro::{
     build_reflection_cache, outside_policy, received_spectra_shielded, tally_outside, Effects,
     OutsideStats, PathPoint, ProSettings, SPL_FLOOR_DB,
@@ -30,18 +31,10 @@ pub const PRO_PARAMS: &[ParamSpec] = &[
     ),
     ParamSpec::new("source_radius", ParamKind::Real(Dim::Length), ParamDefault::Optional, "source radius r_s of the source tables (default: their source_radius_m column; one of the two is required, and they must agree)")
         .range(0.1, 100.0, Severity::Warn),
-    ParamSpec::new("subbands", ParamKind::Int, ParamDefault::Int(5), "subbands per 1/3-octave band N_b (odd)")
-        .range(1.0, 9.0, Severity::Error),
-    ParamSpec::new("flow_resistance", ParamKind::Real(Dim::FlowResistance), ParamDefault::Real(2.5e5), "ground flow resistance σ")
-        .range(5.0e4, 1.0e6, Severity::Warn),
-    ParamSpec::new("incoherence", ParamKind::Real(Dim::None), ParamDefault::Real(0.01), "incoherence constant a (GRA)")
-        .range(0.001, 0.1, Severity::Warn),
-    ParamSpec::new(
-        "surface",
-        ParamKind::Choice(&["delany-bazley", "hard"]),
-        ParamDefault::Text("delany-bazley"),
-        "ground surface for direct evaluation",
-    ),
+    gra::SUBBANDS,
+    gra::FLOW_RESISTANCE,
+    gra::INCOHERENCE,
+    gra::SURFACE,
     ParamSpec::new(
         "ground_method",
         ParamKind::Choice(&["direct", "table", "cache"]),
@@ -146,28 +139,7 @@ pub fn pro_settings(p: &Params, ground_table: Option<GroundTable>) -> Result<Pro
             ground: true,
         },
     };
-    let nb = p.int("subbands")?;
-    if nb % 2 == 0 {
-        return Err(Error::input(format!(
-            "{}: N_b = {nb} must be odd",
-            p.where_("subbands")
-        )));
-    }
-    let ground = GroundEffect {
-        surface: if p.text("surface")? == "hard" {
-            Surface::Hard
-        } else {
-            Surface::DelanyBazley {
-                flow_resistance_kg_s_m3: p.real("flow_resistance")?,
-            }
-        },
-        incoherence: p.real("incoherence")?,
-        subbands: nb as usize,
-        air_density_kg_m3: 1.225,
-    };
-    ground
-        .validate()
-        .map_err(|e| Error::input(format!("PRO: {e}")))?;
+    let ground = gra::ground_effect_from_params(p, 1.225)?;
     let lateral = crate::lateral::EngineInstallation::from_name(p.text("lateral_attenuation")?)?;
     if lateral.is_some() && effects.ground {
         return Err(Error::input(format!(
@@ -181,7 +153,7 @@ pub fn pro_settings(p: &Params, ground_table: Option<GroundTable>) -> Result<Pro
         // Resolved against the source tables by `resolve_source_radius`;
         // NaN until then, so it can never silently default.
         source_radius_m: p.opt_real("source_radius")?.unwrap_or(f64::NAN),
-        subbands: nb as usize,
+        subbands: ground.subbands,
         ground,
         ground_table,
         interpolate_in_db: p.text("interpolation")? == "db",
