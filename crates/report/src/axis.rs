@@ -152,6 +152,21 @@ pub fn fixed(x: f64, d: usize) -> String {
     }
 }
 
+/// `(min, max)` of the values, `(0, 0)` when there are none.
+pub(crate) fn min_max<'a>(v: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for &x in v {
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    if lo > hi {
+        (0.0, 0.0)
+    } else {
+        (lo, hi)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -114,17 +114,7 @@ impl GridField {
 
     /// `(min, max)` of the values (`(0, 0)` when empty).
     pub fn value_range(&self) -> (f64, f64) {
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for &v in &self.values {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-        if lo > hi {
-            (0.0, 0.0)
-        } else {
-            (lo, hi)
-        }
+        crate::axis::min_max(self.values.iter())
     }
 }
 

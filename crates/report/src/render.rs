@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use anopp_core::bands::Band;
 use anopp_core::csvio::format_number;
 
-use crate::axis::{coord, decimals_for, fixed, nice_range, ticks, Axis};
+use crate::axis::{coord, decimals_for, fixed, min_max, nice_range, ticks, Axis};
 use crate::data::{ObserverData, Spectrum};
 
 /// Width of every SVG, pixels.
@@ -120,20 +120,6 @@ fn spectrum_axes_of(sp: &Spectrum) -> Option<((Axis, Axis), f64)> {
         ),
         step,
     ))
-}
-
-fn min_max<'a>(v: impl Iterator<Item = &'a f64>) -> (f64, f64) {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for &x in v {
-        lo = lo.min(x);
-        hi = hi.max(x);
-    }
-    if lo > hi {
-        (0.0, 0.0)
-    } else {
-        (lo, hi)
-    }
 }
 
 /// A nominal band label: `31.5`, `63`, `1k`, `1.25k`, `12.5k`.
