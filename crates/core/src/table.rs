@@ -521,6 +521,46 @@ impl Table {
         })
     }
 
+    /// [`Table::real`] of a column the table may lack (`None` then).
+    pub fn opt_real(&self, name: &str) -> Result<Option<&[f64]>> {
+        self.opt(name, Table::real)
+    }
+
+    /// [`Table::text`] of a column the table may lack.
+    pub fn opt_text(&self, name: &str) -> Result<Option<Vec<String>>> {
+        self.opt(name, Table::text)
+    }
+
+    /// [`Table::labels`] of a column the table may lack.
+    pub fn opt_labels(&self, name: &str) -> Result<Option<Labels>> {
+        self.opt(name, Table::labels)
+    }
+
+    fn opt<'a, T>(
+        &'a self,
+        name: &str,
+        read: impl FnOnce(&'a Table, &str) -> Result<T>,
+    ) -> Result<Option<T>> {
+        if self.has(name) {
+            read(self, name).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Which of two alternative columns the table has (`true` for `a`):
+    /// exactly one must be there; the error says so of `what`.
+    pub fn one_of(&self, what: &str, a: &str, b: &str) -> Result<bool> {
+        match (self.has(a), self.has(b)) {
+            (true, false) => Ok(true),
+            (false, true) => Ok(false),
+            _ => Err(Error::input(format!(
+                "{}: {what} needs exactly one of `{a}` and `{b}`",
+                self.origin
+            ))),
+        }
+    }
+
     /// "line N" for rows read from a file, "row N" otherwise.
     pub fn row_label(&self, row: usize) -> String {
         match &self.row_lines {
@@ -620,6 +660,29 @@ pub fn format_number(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn optional_and_alternative_columns() {
+        let t = Table::new("t.csv")
+            .with(Column::real("x", Dim::None, vec![1.0]))
+            .with(Column::text("name", vec!["a".to_string()]));
+        assert_eq!(t.opt_real("x").unwrap(), Some(&[1.0][..]));
+        assert_eq!(t.opt_real("y").unwrap(), None);
+        assert_eq!(t.opt_text("name").unwrap(), Some(vec!["a".to_string()]));
+        assert!(
+            t.opt_real("name").is_err(),
+            "a text column is not read as numbers"
+        );
+        assert!(t.one_of("the table", "x", "y").unwrap());
+        assert!(!t.one_of("the table", "y", "x").unwrap());
+        for (a, b) in [("x", "name"), ("y", "z")] {
+            let e = t.one_of("the table", a, b).unwrap_err().message;
+            assert_eq!(
+                e,
+                format!("t.csv: the table needs exactly one of `{a}` and `{b}`")
+            );
+        }
+    }
 
     #[test]
     fn finite_real_names_the_row_and_value() {

@@ -39,28 +39,16 @@ pub struct SourceRows<'a> {
 
 impl<'a> SourceRows<'a> {
     pub fn read(t: &'a Table) -> Result<SourceRows<'a>> {
-        let (level_column, in_db) = match (t.has(schema::SPL_DB), t.has(schema::MSP_PA2)) {
-            (true, false) => (schema::SPL_DB, true),
-            (false, true) => (schema::MSP_PA2, false),
-            _ => {
-                return Err(Error::input(format!(
-                    "{}: the noise table needs exactly one of `spl_db` and `msp_pa2`",
-                    t.origin
-                )))
-            }
-        };
-        let time = if t.has(schema::SOURCE_TIME_S) {
-            Some(t.real(schema::SOURCE_TIME_S)?)
+        let in_db = t.one_of("the noise table", schema::SPL_DB, schema::MSP_PA2)?;
+        let level_column = if in_db {
+            schema::SPL_DB
         } else {
-            None
+            schema::MSP_PA2
         };
+        let time = t.opt_real(schema::SOURCE_TIME_S)?;
         let band = t.real(schema::BAND_HZ)?;
         let theta_deg = t.real(schema::THETA_DEG)?;
-        let phi_deg = if t.has(schema::PHI_DEG) {
-            Some(t.real(schema::PHI_DEG)?)
-        } else {
-            None
-        };
+        let phi_deg = t.opt_real(schema::PHI_DEG)?;
         let level = t.real(level_column)?;
         // Tested without branching per row, searched when one is found.
         if !in_db && level.iter().fold(false, |neg, x| neg | (*x < 0.0)) {

@@ -42,15 +42,16 @@ pub(crate) struct Suppression {
 
 impl Suppression {
     pub(crate) fn from_table(t: &Table) -> Result<Suppression> {
-        let (value_col, in_db) = match (t.has(schema::FACTOR), t.has(schema::SUPPRESSION_DB)) {
-            (true, false) => (schema::FACTOR, false),
-            (false, true) => (schema::SUPPRESSION_DB, true),
-            _ => {
-                return Err(Error::input(format!(
-                    "{}: the suppression table needs exactly one of `factor` (linear) and `suppression_db`",
-                    t.origin
-                )))
-            }
+        // `factor` is linear, `suppression_db` in dB.
+        let in_db = !t.one_of(
+            "the suppression table",
+            schema::FACTOR,
+            schema::SUPPRESSION_DB,
+        )?;
+        let value_col = if in_db {
+            schema::SUPPRESSION_DB
+        } else {
+            schema::FACTOR
         };
         let band = t.real(schema::BAND_HZ)?;
         let v = t.real(value_col)?;

@@ -325,11 +325,7 @@ impl Module for Cer {
             };
             let obs = t.text(schema::OBSERVER)?;
             let e = t.real(schema::EPNL_EPNDB)?;
-            let complete = if t.has("complete") {
-                Some(t.text("complete")?)
-            } else {
-                None
-            };
+            let complete = t.opt_text("complete")?;
             for i in 0..t.rows() {
                 if levels.iter().any(|l| l.observer == obs[i]) {
                     return Err(Error::input(format!(

@@ -162,11 +162,7 @@ const FLO_OUTPUTS: &[TableSlot] = &[TableSlot::required(
 /// and the optional fuel-air ratio (run and check).
 #[allow(clippy::type_complexity)]
 fn flow_states(t: &Table) -> Result<([&[f64]; 4], Option<&[f64]>)> {
-    let f = if t.has("fuel_air_ratio") {
-        Some(t.real("fuel_air_ratio")?)
-    } else {
-        None
-    };
+    let f = t.opt_real("fuel_air_ratio")?;
     Ok((
         [
             t.real("mass_flow_kg_s")?,

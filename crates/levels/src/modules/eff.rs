@@ -54,27 +54,15 @@ pub fn epnl_table(t: &Table, opts: &EffOptions) -> Result<(Table, Vec<String>)> 
     let obs = observers(t)?;
     let time = t.real(schema::TIME_S)?;
     let pnlt = t.real(schema::PNLT_TPNDB)?;
-    let la = if t.has(schema::LA_DBA) {
-        Some(t.real(schema::LA_DBA)?)
-    } else {
-        None
-    };
-    let tc = if t.has(schema::TONE_CORRECTION_DB) {
-        Some(t.real(schema::TONE_CORRECTION_DB)?)
-    } else {
-        None
-    };
+    let la = t.opt_real(schema::LA_DBA)?;
+    let tc = t.opt_real(schema::TONE_CORRECTION_DB)?;
     if opts.bandsharing && tc.is_none() {
         return Err(Error::input(format!(
             "{}: bandsharing needs a `tone_correction_db` column",
             t.origin
         )));
     }
-    let comp = if t.has(schema::COMPONENT) {
-        Some(t.text(schema::COMPONENT)?)
-    } else {
-        None
-    };
+    let comp = t.opt_text(schema::COMPONENT)?;
     // (observer, component) pairs in order of first appearance.
     let key = |i: usize| (obs[i].as_str(), comp.as_ref().map_or("", |c| c[i].as_str()));
     let mut order: Vec<(&str, &str)> = Vec::new();

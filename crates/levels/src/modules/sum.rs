@@ -60,11 +60,7 @@ pub fn read_components(tables: &[(&str, &Table)]) -> Result<ComponentSpectra> {
     };
     for (name, t) in tables {
         let obs = t.labels(schema::OBSERVER)?;
-        let comp = if t.has(schema::COMPONENT) {
-            Some(t.labels(schema::COMPONENT)?)
-        } else {
-            None
-        };
+        let comp = t.opt_labels(schema::COMPONENT)?;
         let comp_of = |r: usize| comp.as_ref().map_or(*name, |c| &c[r]);
         let (time, band, msp) = (
             t.real(schema::TIME_S)?,

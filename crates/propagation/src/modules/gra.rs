@@ -43,12 +43,27 @@ pub(crate) const SURFACE: ParamSpec = ParamSpec::new(
     ParamDefault::Text("delany-bazley"),
     "ground surface: Delany-Bazley impedance with flow resistance σ, or acoustically hard (eq 19)",
 );
-pub(crate) const FLOW_RESISTANCE: ParamSpec = ParamSpec::new("flow_resistance", ParamKind::Real(Dim::FlowResistance), ParamDefault::Real(2.5e5), "specific flow resistance σ")
-    .range(1.0e5, 5.0e5, Severity::Warn);
-pub(crate) const INCOHERENCE: ParamSpec = ParamSpec::new("incoherence", ParamKind::Real(Dim::None), ParamDefault::Real(0.01), "incoherence constant a")
-    .range(0.001, 0.1, Severity::Warn);
-pub(crate) const SUBBANDS: ParamSpec = ParamSpec::new("subbands", ParamKind::Int, ParamDefault::Int(5), "subbands per 1/3-octave band N_b (odd)")
-    .range(1.0, 9.0, Severity::Error);
+pub(crate) const FLOW_RESISTANCE: ParamSpec = ParamSpec::new(
+    "flow_resistance",
+    ParamKind::Real(Dim::FlowResistance),
+    ParamDefault::Real(2.5e5),
+    "specific flow resistance σ",
+)
+.range(1.0e5, 5.0e5, Severity::Warn);
+pub(crate) const INCOHERENCE: ParamSpec = ParamSpec::new(
+    "incoherence",
+    ParamKind::Real(Dim::None),
+    ParamDefault::Real(0.01),
+    "incoherence constant a",
+)
+.range(0.001, 0.1, Severity::Warn);
+pub(crate) const SUBBANDS: ParamSpec = ParamSpec::new(
+    "subbands",
+    ParamKind::Int,
+    ParamDefault::Int(5),
+    "subbands per 1/3-octave band N_b (odd)",
+)
+.range(1.0, 9.0, Severity::Error);
 
 const PARAMS: &[ParamSpec] = &[
     SURFACE,
