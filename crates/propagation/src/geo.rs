@@ -147,6 +147,26 @@ impl Setup<'_> {
         let v = self.vector(t);
         (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
     }
+    /// `from`, the path rows strictly between it and `to` in the order
+    /// met going from one to the other, and `to`.
+    fn times_between(&self, from: f64, to: f64) -> Vec<f64> {
+        let (lo, hi) = (from.min(to), from.max(to));
+        let inner = self
+            .path
+            .time_s
+            .iter()
+            .copied()
+            .filter(|t| *t > lo && *t < hi);
+        let mut times = vec![from];
+        if to > from {
+            times.extend(inner);
+        } else {
+            times.extend(inner.rev());
+        }
+        times.push(to);
+        times
+    }
+
     /// Reception time of emission time t (eq 20).
     fn reception(&self, t: f64) -> f64 {
         // One source position for both the sound speed and the distance.
@@ -165,16 +185,7 @@ impl Setup<'_> {
 /// then refined by golden-section search in the segments either side of
 /// it (exact for straight segments, where r(t) is unimodal).
 fn closest_approach(s: &Setup, t_lo: f64, t_hi: f64) -> (f64, f64) {
-    let times: Vec<f64> = std::iter::once(t_lo)
-        .chain(
-            s.path
-                .time_s
-                .iter()
-                .copied()
-                .filter(|t| *t > t_lo && *t < t_hi),
-        )
-        .chain(std::iter::once(t_hi))
-        .collect();
+    let times = s.times_between(t_lo, t_hi);
     let r: Vec<f64> = times.iter().map(|&t| s.distance(t)).collect();
     let k = (0..r.len())
         .min_by(|&a, &b| r[a].total_cmp(&r[b]))
@@ -213,30 +224,7 @@ fn closest_approach(s: &Setup, t_lo: f64, t_hi: f64) -> (f64, f64) {
 
 /// First time (searching from `from` towards `to`) at which r reaches r_max.
 fn window_limit(s: &Setup, from: f64, to: f64, r_max: f64) -> f64 {
-    let times: Vec<f64> = if to > from {
-        std::iter::once(from)
-            .chain(
-                s.path
-                    .time_s
-                    .iter()
-                    .copied()
-                    .filter(|t| *t > from && *t < to),
-            )
-            .chain(std::iter::once(to))
-            .collect()
-    } else {
-        std::iter::once(from)
-            .chain(
-                s.path
-                    .time_s
-                    .iter()
-                    .rev()
-                    .copied()
-                    .filter(|t| *t < from && *t > to),
-            )
-            .chain(std::iter::once(to))
-            .collect()
-    };
+    let times = s.times_between(from, to);
     for w in times.windows(2) {
         if s.distance(w[1]) > r_max {
             let (mut a, mut b) = (w[0], w[1]);
