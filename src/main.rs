@@ -510,29 +510,23 @@ fn explain(m: &dyn anopp_core::Module) -> String {
             ParamDefault::Bool(b) => format!("default {b}"),
             ParamDefault::Text(t) => format!("default \"{t}\""),
         };
+        let bounds = |word: &str, (lo, hi): (f64, f64), outside: &str| {
+            let f = anopp_core::csvio::format_number;
+            format!(", {word} {} … {} ({outside})", f(lo), f(hi))
+        };
         let range = p
             .range
-            .map(|(lo, hi)| {
-                format!(
-                    ", range {} … {} ({})",
-                    anopp_core::csvio::format_number(lo),
-                    anopp_core::csvio::format_number(hi),
-                    match p.severity {
-                        anopp_core::Severity::Error => "error outside",
-                        anopp_core::Severity::Warn => "warning outside",
-                    }
-                )
+            .map(|r| {
+                let outside = match p.severity {
+                    anopp_core::Severity::Error => "error outside",
+                    anopp_core::Severity::Warn => "warning outside",
+                };
+                bounds("range", r, outside)
             })
             .unwrap_or_default();
         let limits = p
             .limits
-            .map(|(lo, hi)| {
-                format!(
-                    ", limits {} … {} (error outside)",
-                    anopp_core::csvio::format_number(lo),
-                    anopp_core::csvio::format_number(hi)
-                )
-            })
+            .map(|l| bounds("limits", l, "error outside"))
             .unwrap_or_default();
         let _ = writeln!(
             s,
