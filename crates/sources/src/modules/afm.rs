@@ -35,7 +35,7 @@
 //! # Output `airframe_noise`
 //! `source_time_s, band_hz, theta_deg, [phi_deg,] spl_db, source_radius_m`
 //! ([`crate::SourceSpectra`]): lossless SPL at radius `source_radius`
-//! (default 0.3048 m, ANOPP's 1 ft), bands `band_low`…`band_high` (default
+//! (default 0.3048 m, ANOPP's 1 ft), bands `lowest_band`…`highest_band` (default
 //! 50 Hz – 10 kHz) evaluated at the exact centres 10^(n/10), polar angles
 //! `thetas` (default 10°, 20°, …, 170°). With `azimuths` the table carries
 //! `phi_deg` at those azimuths and their mirror images −φ (the method is
@@ -46,7 +46,7 @@
 //! observer: ANOPP's STCA airframe spectra are of that form. A time with
 //! no noise (M∞ = 0, flaps at 0°, gear up) is written as −100 dB.
 
-use anopp_core::bands::{band_range, Band};
+use anopp_core::bands::Band;
 use anopp_core::grid::interp1;
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
@@ -54,6 +54,7 @@ use anopp_core::module::{
 use anopp_core::schema;
 use anopp_core::{Dim, Error, Result, Table};
 
+use super::{angles, bands, HIGHEST_BAND, LOWEST_BAND};
 use crate::airframe::{
     msp_pa2, Airframe, BandPowers, Component, ComponentAt, Flaps, FlightState, Gear, Surface,
 };
@@ -165,10 +166,8 @@ const PARAMS: &[ParamSpec] = &[
         "the one azimuth φ the spectra are evaluated at when `azimuths` is not given",
     )
     .range(-180.0, 180.0, Severity::Error),
-    ParamSpec::new("band_low", ParamKind::Real(Dim::Frequency), ParamDefault::Real(50.0), "lowest band (nominal)")
-        .range(10.0, 20000.0, Severity::Error),
-    ParamSpec::new("band_high", ParamKind::Real(Dim::Frequency), ParamDefault::Real(10000.0), "highest band (nominal)")
-        .range(10.0, 20000.0, Severity::Error),
+    LOWEST_BAND,
+    HIGHEST_BAND,
     ParamSpec::new(
         "source_radius",
         ParamKind::Real(Dim::Length),
@@ -308,19 +307,6 @@ fn airframe(p: &Params, comps: &[Component]) -> Result<Airframe> {
     })
 }
 
-fn angles(p: &Params, key: &str) -> Result<Option<Vec<f64>>> {
-    let Some(v) = p.real_list(key)? else {
-        return Ok(None);
-    };
-    if v.is_empty() || v.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(Error::input(format!(
-            "{}: expected a non-empty list of strictly increasing angles",
-            p.where_(key)
-        )));
-    }
-    Ok(Some(v.to_vec()))
-}
-
 struct Setup {
     comps: Vec<Component>,
     calibrate: Vec<Component>,
@@ -348,15 +334,7 @@ fn setup(p: &Params) -> Result<Setup> {
         )));
     }
     let airframe = airframe(p, &comps)?;
-    let (lo, hi) = (p.real("band_low")?, p.real("band_high")?);
-    let bands = band_range(lo, hi)
-        .filter(|b| !b.is_empty())
-        .ok_or_else(|| {
-            Error::input(format!(
-                "{}: {lo} … {hi} Hz is not a range of 1/3-octave bands",
-                p.where_("band_low")
-            ))
-        })?;
+    let bands = bands(p)?;
     let thetas =
         angles(p, "thetas")?.unwrap_or_else(|| (1..=17).map(|k| 10.0 * k as f64).collect());
     Ok(Setup {

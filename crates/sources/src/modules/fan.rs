@@ -25,7 +25,7 @@
 //! them no further. SUP does not act on this table: liner suppression of
 //! the tones is only in the band tables.
 
-use anopp_core::bands::{band_range, Band};
+use super::{bands, thetas, ENGINES, HIGHEST_BAND, LOWEST_BAND, SOURCE_RADIUS, THETAS};
 use anopp_core::module::{
     Context, Module, ModuleInfo, ParamDefault, ParamKind, ParamSpec, Params, Severity, TableSlot,
 };
@@ -69,16 +69,11 @@ const PARAMS: &[ParamSpec] = &[
     ParamSpec::new("tone_filter_width", ParamKind::Real(Dim::None), ParamDefault::Real(1.0), "w of ANOPP's trapezoidal tone-to-band filter: 1 puts a tone whole in its band, 0 is triangular")
         .range(0.0, 1.0, Severity::Error),
     ParamSpec::new("ambient_scaling", ParamKind::Choice(&["anopp", "none"]), ParamDefault::Text("anopp"), "scale levels by (ρ∞c∞²/ρ_sl c_sl²)² (ANOPP) or not"),
-    ParamSpec::new("engines", ParamKind::Int, ParamDefault::Int(1), "number of engines (levels are for all together)")
-        .range(1.0, 16.0, Severity::Error),
-    ParamSpec::new("source_radius", ParamKind::Real(Dim::Length), ParamDefault::Real(1.0), "radius r_s the levels refer to")
-        .range(0.1, 100.0, Severity::Warn),
-    ParamSpec::new("thetas", ParamKind::RealList(Dim::Angle), ParamDefault::Optional, "polar angles θ from the inlet axis (default 0, 10, …, 180°)")
-        .range(0.0, 180.0, Severity::Error),
-    ParamSpec::new("lowest_band", ParamKind::Real(Dim::Frequency), ParamDefault::Real(50.0), "lowest 1/3-octave band (nominal)")
-        .range(10.0, 20000.0, Severity::Error),
-    ParamSpec::new("highest_band", ParamKind::Real(Dim::Frequency), ParamDefault::Real(10000.0), "highest 1/3-octave band (nominal)")
-        .range(10.0, 20000.0, Severity::Error),
+    ENGINES,
+    SOURCE_RADIUS,
+    THETAS,
+    LOWEST_BAND,
+    HIGHEST_BAND,
 ];
 
 const INPUTS: &[TableSlot] = &[TableSlot::required(
@@ -149,31 +144,6 @@ fn design(p: &Params) -> Result<FanDesign> {
         diameter_m: p.real("diameter")?,
         inlet_area_m2: p.real("inlet_area")?,
     })
-}
-
-fn bands(p: &Params) -> Result<Vec<Band>> {
-    let (lo, hi) = (p.real("lowest_band")?, p.real("highest_band")?);
-    match band_range(lo, hi) {
-        Some(b) if !b.is_empty() => Ok(b),
-        _ => Err(Error::input(format!(
-            "{}: {lo} … {hi} Hz is not a range of 1/3-octave bands (nominal labels, lowest first)",
-            p.where_("lowest_band")
-        ))),
-    }
-}
-
-fn thetas(p: &Params) -> Result<Vec<f64>> {
-    let v = match p.real_list("thetas")? {
-        Some(v) => v.to_vec(),
-        None => (0..=18).map(|i| 10.0 * i as f64).collect(),
-    };
-    if v.is_empty() || v.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(Error::input(format!(
-            "{}: expected increasing polar angles, found {v:?}",
-            p.where_("thetas")
-        )));
-    }
-    Ok(v)
 }
 
 /// The columns of the fan input, checked finite (and positive where the

@@ -98,7 +98,8 @@ pub(crate) const THETAS: ParamSpec = ParamSpec::new(
     ParamKind::RealList(Dim::Angle),
     ParamDefault::Optional,
     "polar angles θ from the inlet axis, degrees, increasing, within 0 … 180 (default 0, 10, …, 180)",
-);
+)
+.range(0.0, 180.0, Severity::Error);
 
 pub(crate) const NORMALISED: ParamSpec = ParamSpec::new(
     "normalised",
@@ -152,6 +153,38 @@ pub(crate) const SOURCE_NOISE_OUT: &[TableSlot] = &[TableSlot::required(
     "source_time_s, band_hz, theta_deg, spl_db, source_radius_m [, msp_star]",
 )];
 
+/// The bands [`LOWEST_BAND`] … [`HIGHEST_BAND`] of a source module.
+pub(crate) fn bands(p: &Params) -> Result<Vec<Band>> {
+    let (lo, hi) = (p.real("lowest_band")?, p.real("highest_band")?);
+    match band_range(lo, hi) {
+        Some(b) if !b.is_empty() => Ok(b),
+        _ => Err(Error::input(format!(
+            "{}: bands {lo} … {hi} Hz: expected nominal 1/3-octave labels with lowest_band ≤ highest_band",
+            p.where_("lowest_band")
+        ))),
+    }
+}
+
+/// A list of angles `key` when given: non-empty and strictly increasing
+/// (the declaration's range bounds each angle).
+pub(crate) fn angles(p: &Params, key: &str) -> Result<Option<Vec<f64>>> {
+    let Some(v) = p.real_list(key)? else {
+        return Ok(None);
+    };
+    if v.is_empty() || v.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(Error::input(format!(
+            "{}: expected a non-empty list of strictly increasing angles, found {v:?}",
+            p.where_(key)
+        )));
+    }
+    Ok(Some(v.to_vec()))
+}
+
+/// [`THETAS`], by default 0°, 10°, …, 180°.
+pub(crate) fn thetas(p: &Params) -> Result<Vec<f64>> {
+    Ok(angles(p, "thetas")?.unwrap_or_else(|| (0..=18).map(|k| 10.0 * k as f64).collect()))
+}
+
 /// The band, angle and radius parameters every source module shares.
 pub(crate) struct Axes {
     pub bands: Vec<Band>,
@@ -166,36 +199,13 @@ pub(crate) struct Axes {
 
 impl Axes {
     pub fn read(p: &Params) -> Result<Axes> {
-        let (lo, hi) = (p.real("lowest_band")?, p.real("highest_band")?);
-        let bands = match band_range(lo, hi) {
-            Some(b) if !b.is_empty() => b,
-            _ => {
-                return Err(Error::input(format!(
-                    "{}: bands {lo} … {hi} Hz: expected nominal 1/3-octave labels with lowest_band ≤ highest_band",
-                    p.where_("lowest_band")
-                )))
-            }
-        };
+        let bands = bands(p)?;
         let nominal = p.text("band_frequencies")? == "nominal";
         let freqs_hz = bands
             .iter()
             .map(|b| if nominal { b.nominal_hz } else { b.centre_hz })
             .collect();
-        let thetas_deg = match p.real_list("thetas")? {
-            Some(t) => {
-                if t.is_empty()
-                    || t.iter().any(|x| !(0.0..=180.0).contains(x))
-                    || t.windows(2).any(|w| !(w[1] > w[0]))
-                {
-                    return Err(Error::input(format!(
-                        "{}: expected increasing angles within 0 … 180°, found {t:?}",
-                        p.where_("thetas")
-                    )));
-                }
-                t.to_vec()
-            }
-            None => (0..=18).map(|k| 10.0 * k as f64).collect(),
-        };
+        let thetas_deg = thetas(p)?;
         Ok(Axes {
             bands,
             freqs_hz,
