@@ -162,14 +162,7 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
     field!(
         FliInputs,
         runway_altitude_m,
-        ParamSpec::new(
-            "runway_altitude",
-            ParamKind::Real(Dim::Length),
-            ParamDefault::Optional,
-            "h_0: runway (brake-release) altitude above the atmosphere's reference level (default: \
-             the atmosphere's ground level, its first row)",
-        )
-        .range(-500.0, 10000.0, Severity::Warn)
+        crate::modules::RUNWAY_ALTITUDE
     ),
     field!(
         FliInputs,
@@ -185,13 +178,7 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
     field!(
         FliInputs,
         engine_inclination_deg,
-        ParamSpec::new(
-            "engine_inclination",
-            ParamKind::Real(Dim::Angle),
-            ParamDefault::Real(0.0),
-            "engine inclination angle ε_e (thrust at α + ε to the flight path)",
-        )
-        .range(-30.0, 30.0, Severity::Error)
+        crate::modules::ENGINE_INCLINATION
     ),
     field!(
         FliInputs,
@@ -326,17 +313,7 @@ pub(crate) const FLI_FIELDS: &[Field<FliInputs>] = &[
     field!(FliInputs, tolerance, crate::modules::TOLERANCE),
     field!(FliInputs, min_step_s, crate::modules::MIN_STEP),
     field!(FliInputs, max_step_s, crate::modules::MAX_STEP),
-    Field::adapter(
-        "ambient_relative",
-        ParamSpec::new(
-            "ambient_update",
-            ParamKind::Real(Dim::Percent),
-            ParamDefault::Real(1.0),
-            "relative change of density, sound speed, viscosity or humidity that starts a new \
-             source_variables row (0 = every change)",
-        )
-        .range(0.0, 100.0, Severity::Error),
-    ),
+    Field::adapter("ambient_relative", crate::modules::AMBIENT_UPDATE),
 ];
 
 const FLI_PARAMS: &[ParamSpec] = &fill::specs::<FliInputs, 26>(FLI_FIELDS);

@@ -152,7 +152,7 @@ pub(crate) const ENGINE_INCLINATION: ParamSpec = ParamSpec::new(
     "engine_inclination",
     ParamKind::Real(Dim::Angle),
     ParamDefault::Real(0.0),
-    "engine inclination angle ε to the body axis",
+    "engine inclination angle ε to the body axis (thrust at α + ε to the flight path)",
 )
 .range(-30.0, 30.0, Severity::Error);
 pub(crate) const WING_AREA: ParamSpec = ParamSpec::new(
