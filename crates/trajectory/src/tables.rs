@@ -24,7 +24,9 @@ use crate::TrajectoryError;
 
 use anopp_core::grid::{axis_defect, blend, bracket};
 
-fn check_axis(name: &'static str, axis: &[f64]) -> Result<(), TrajectoryError> {
+/// A table axis through `anopp_core::grid`'s one check (every trajectory
+/// table, FLI's included).
+pub(crate) fn check_axis(name: &'static str, axis: &[f64]) -> Result<(), TrajectoryError> {
     match axis_defect(axis) {
         Some(reason) => Err(TrajectoryError::InvalidTable {
             name,

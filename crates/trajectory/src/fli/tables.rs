@@ -2,6 +2,7 @@
 //! 2.3 eqs (11)–(22)) and the control schedule.
 
 use super::*;
+use crate::tables::check_axis;
 
 // ---------------------------------------------------------------------------
 // Tables
@@ -11,13 +12,6 @@ pub(super) fn invalid_table(name: &'static str, reason: impl Into<String>) -> Tr
     TrajectoryError::InvalidTable {
         name,
         reason: reason.into(),
-    }
-}
-
-pub(super) fn check_axis(name: &'static str, axis: &[f64]) -> Result<(), TrajectoryError> {
-    match anopp_core::grid::axis_defect(axis) {
-        Some(reason) => Err(invalid_table(name, reason)),
-        None => Ok(()),
     }
 }
 
