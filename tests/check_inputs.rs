@@ -83,30 +83,14 @@ fn broken_deck(rel: &str, how: &Break) -> (PathBuf, String) {
 
 /// The error lines of a failed command (warnings and run's closing
 /// `failed <deck>` line set aside).
-fn error_of(o: &std::process::Output) -> String {
-    stderr(o)
-        .lines()
-        .filter(|l| l.starts_with("error"))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 /// `check` and `run` of the broken deck both exit 2 with the same
 /// message, which names `file` (the broken CSV, or the deck for a broken
 /// `columns` map) and every string of `expect`.
 fn fails_alike(rel: &str, how: Break, expect: &[&str]) {
     let (deck, file) = broken_deck(rel, &how);
     let d = deck.to_str().unwrap();
-    let checked = anopp(&["check", d]);
-    assert_eq!(
-        checked.status.code(),
-        Some(2),
-        "{rel}: check: {}",
-        stderr(&checked)
-    );
-    let ran = anopp(&["run", d, "--quiet"]);
-    assert_eq!(ran.status.code(), Some(2), "{rel}: run: {}", stderr(&ran));
-    let (c, r) = (error_of(&checked), error_of(&ran));
+    let c = input_error(&["check", d], &format!("{rel}: check"));
+    let r = input_error(&["run", d, "--quiet"], &format!("{rel}: run"));
     assert_eq!(c, r, "{rel}: check and run disagree");
     for e in expect {
         assert!(c.contains(e), "{rel}: `{e}` not in: {c}");
@@ -302,16 +286,8 @@ fn small_deck_fails_alike(dir: &Path, deck: &str, files: &[(&str, &str)], expect
     }
     let d = write_deck(dir, "deck.toml", deck);
     let d = d.to_str().unwrap();
-    let checked = anopp(&["check", d]);
-    assert_eq!(
-        checked.status.code(),
-        Some(2),
-        "check: {}",
-        stderr(&checked)
-    );
-    let ran = anopp(&["run", d, "--quiet"]);
-    assert_eq!(ran.status.code(), Some(2), "run: {}", stderr(&ran));
-    let (c, r) = (error_of(&checked), error_of(&ran));
+    let c = input_error(&["check", d], "check");
+    let r = input_error(&["run", d, "--quiet"], "run");
     assert_eq!(c, r, "check and run disagree");
     for e in expect {
         assert!(c.contains(e), "`{e}` not in: {c}");

@@ -38,14 +38,6 @@ const RAGGED: &str = "[[execute]]\nmodule = \"LOAD\"\nfile = \"ragged.csv\"\nout
 const UNKNOWN: &str = "[[execute]]\nmodule = \"NOPE\"\n\n";
 
 /// The error lines of a failed command.
-fn error_of(o: &std::process::Output) -> String {
-    stderr(o)
-        .lines()
-        .filter(|l| l.starts_with("error"))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 /// `check` and `run` at --jobs 1 and 2 (a few times each: the order in
 /// which the checks finish varies) all fail with exit 2 and one and the
 /// same error, which contains every string of `expect` and none of
@@ -55,14 +47,7 @@ fn first_error_is(dir: &Path, deck: &str, expect: &[&str], not: &[&str]) {
     let d = d.to_str().unwrap();
     let out = dir.join("out");
     let out = out.to_str().unwrap();
-    let checked = anopp(&["check", d]);
-    assert_eq!(
-        checked.status.code(),
-        Some(2),
-        "check: {}",
-        stderr(&checked)
-    );
-    let want = error_of(&checked);
+    let want = input_error(&["check", d], "check");
     for e in expect {
         assert!(want.contains(e), "`{e}` not in: {want}");
     }
@@ -71,14 +56,11 @@ fn first_error_is(dir: &Path, deck: &str, expect: &[&str], not: &[&str]) {
     }
     for jobs in ["1", "2"] {
         for _ in 0..3 {
-            let ran = anopp(&["run", d, "--quiet", "--jobs", jobs, "--out", out]);
-            assert_eq!(
-                ran.status.code(),
-                Some(2),
-                "--jobs {jobs}: {}",
-                stderr(&ran)
+            let got = input_error(
+                &["run", d, "--quiet", "--jobs", jobs, "--out", out],
+                &format!("--jobs {jobs}"),
             );
-            assert_eq!(error_of(&ran), want, "--jobs {jobs}");
+            assert_eq!(got, want, "--jobs {jobs}");
         }
     }
 }

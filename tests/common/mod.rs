@@ -42,6 +42,22 @@ pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).to_string()
 }
 
+/// The `error…` lines of a run's stderr.
+pub fn error_of(o: &Output) -> String {
+    stderr(o)
+        .lines()
+        .filter(|l| l.starts_with("error"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `anopp args`, which must fail on its input (exit 2); its error lines.
+pub fn input_error(args: &[&str], what: &str) -> String {
+    let o = anopp(args);
+    assert_eq!(o.status.code(), Some(2), "{what}: {}", stderr(&o));
+    error_of(&o)
+}
+
 /// Write a deck into a scratch folder and return its path.
 pub fn write_deck(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
